@@ -21,9 +21,16 @@ pub struct PeriodicX {
 }
 
 impl PeriodicX {
-    /// Minimum-image displacement x_i − x_j.
+    /// Minimum-image displacement x_i − x_j, for |d.x| < 1.5 length (positions are wrapped, so
+    /// |d.x| < length). Branches instead of `round`, which is a library call on baseline x86-64.
+    #[inline]
     pub fn wrap_delta(&self, mut d: DVec2) -> DVec2 {
-        d.x -= self.length * (d.x / self.length).round();
+        let half = 0.5 * self.length;
+        if d.x > half {
+            d.x -= self.length;
+        } else if d.x < -half {
+            d.x += self.length;
+        }
         d
     }
 

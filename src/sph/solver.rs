@@ -207,15 +207,16 @@ struct Scratch {
     neighbours: NeighbourList,
     /// Fluid positions at the last neighbour rebuild.
     built_at: Vec<DVec2>,
-    /// r_ij, W_ij and ∇_i W_ij, aligned with the neighbour pairs.
+    /// W_ij and ∇_i W_ij, aligned with the neighbour pairs.
     kern: Vec<PairKernel>,
+    /// Distance from each fluid particle to its nearest fluid neighbour (∞ when it has none).
+    nearest: Vec<Real>,
     rates: Rates,
 }
 
 /// Kernel values of one pair, computed once per evaluation and used by every pass.
 #[derive(Clone, Copy, Debug, Default)]
 struct PairKernel {
-    r: Real,
     w: Real,
     grad_w: DVec2,
 }
@@ -288,11 +289,10 @@ impl Solver {
     /// Mean number of neighbours (within 3h) of a fluid particle in the last evaluation.
     pub fn mean_neighbours(&self) -> Real {
         let s = &self.scratch;
-        let radius = self.params.kernel.radius();
         let n: usize = (0..s.n_fluid)
             .map(|i| {
                 let base = s.neighbours.start[i];
-                (0..s.neighbours.of(i).len()).filter(|&k| s.kern[base + k].r < radius).count()
+                (0..s.neighbours.of(i).len()).filter(|&k| s.kern[base + k].w > 0.0).count()
             })
             .sum();
         n as Real / s.n_fluid.max(1) as Real
@@ -404,34 +404,12 @@ fn mirror_sources<'a>(
     })
 }
 
-/// The fluid–fluid pairs of target i with their kernel values.
-fn fluid_pairs(s: &Scratch, i: usize) -> impl Iterator<Item = &PairKernel> {
-    let base = s.neighbours.start[i];
-    s.neighbours
-        .of(i)
-        .iter()
-        .enumerate()
-        .filter(|(_, j)| (**j as usize) < s.n_fluid)
-        .map(move |(n, _)| &s.kern[base + n])
-}
-
 fn min_fluid_pair(s: &Scratch) -> Real {
-    (0..s.n_fluid)
-        .into_par_iter()
-        .map(|i| fluid_pairs(s, i).fold(Real::INFINITY, |a, p| a.min(p.r)))
-        .reduce(|| Real::INFINITY, Real::min)
+    s.nearest.iter().copied().fold(Real::INFINITY, Real::min)
 }
 
 fn closest_pair_particle(s: &Scratch) -> usize {
-    let mut best = (Real::INFINITY, 0);
-    for i in 0..s.n_fluid {
-        for p in fluid_pairs(s, i) {
-            if p.r < best.0 {
-                best = (p.r, i);
-            }
-        }
-    }
-    best.1
+    (0..s.nearest.len()).fold(0, |best, i| if s.nearest[i] < s.nearest[best] { i } else { best })
 }
 
 /// Evaluates the rates of `state` into `scratch.rates`; `rebuild` renews the mirror set and the
@@ -457,7 +435,7 @@ fn evaluate(
         s.built_at.clone_from(&state.x);
     }
     let t2 = Instant::now();
-    let (kernel, periodic, x) = (params.kernel, params.periodic, &s.x);
+    let (kernel, periodic, x, nf) = (params.kernel, params.periodic, &s.x, s.n_fluid);
     let neighbours = &s.neighbours;
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     par_fill_ranges(&mut s.kern, &neighbours.start, |i, out| {
@@ -465,8 +443,18 @@ fn evaluate(
             let x_ij = delta(periodic, x[i], x[j as usize]);
             let r = x_ij.length();
             let (w, dw) = kernel.w_dw(r);
-            *k = PairKernel { r, w, grad_w: Quintic::grad_from(x_ij, r, dw) };
+            *k = PairKernel { w, grad_w: Quintic::grad_from(x_ij, r, dw) };
         }
+    });
+    s.nearest.resize(nf, 0.0);
+    s.nearest.par_iter_mut().enumerate().for_each(|(i, nearest)| {
+        *nearest = neighbours
+            .of(i)
+            .iter()
+            .filter(|&&j| (j as usize) < nf)
+            .map(|&j| delta(periodic, x[i], x[j as usize]).length_squared())
+            .fold(Real::INFINITY, Real::min)
+            .sqrt();
     });
     let t3 = Instant::now();
     wall_values(params, mass, state, s);
