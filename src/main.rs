@@ -227,6 +227,15 @@ fn main() -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     }
+    if cli.command.is_none() && !cli.headless {
+        return explorer_main(&cli); // the window's event loop needs the main thread
+    }
+    // Batch commands run on a worker of the pool, so the solver's parallel loops start from a
+    // thread that takes part in them instead of waking the pool and sleeping on every loop.
+    rayon::scope(|_| batch_main(&cli))
+}
+
+fn batch_main(cli: &Cli) -> ExitCode {
     match &cli.command {
         Some(Command::Bench { only, repeats }) => return bench_main(only.as_deref(), *repeats),
         Some(Command::Soak { steps, every }) => return soak_main(*steps, *every),
@@ -236,7 +245,7 @@ fn main() -> ExitCode {
         }
         None => {}
     }
-    if cli.headless { headless_main(&cli) } else { explorer_main(&cli) }
+    headless_main(cli)
 }
 
 /// The explorer; with no CASE, the PTT drop at a resolution that reaches impact in seconds.

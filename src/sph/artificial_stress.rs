@@ -17,9 +17,9 @@ use glam::{DMat2, DVec2};
 /// The exponent n of f_ij.
 pub const EXPONENT: i32 = 4;
 
-/// f_ijⁿ with f_ij = min(W(r_ij)/W(r₀), 1) (see the module note on the cap).
-pub fn pair_factor(w_ij: Real, w_r0: Real) -> Real {
-    (w_ij / w_r0).min(1.0).powi(EXPONENT)
+/// f_ijⁿ with f_ij = min(W(r_ij)/W(r₀), 1) (see the module note on the cap), from 1/W(r₀).
+pub fn pair_factor(w_ij: Real, inv_w_r0: Real) -> Real {
+    (w_ij * inv_w_r0).min(1.0).powi(EXPONENT)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,13 +57,10 @@ impl ArtificialStress {
                 }
             }
             ArtificialStress::Principal { epsilon } => {
-                let (values, axes) = symmetric_eigen(sigma);
                 let r = |s: Real| {
                     if s > 0.0 { -epsilon * s * inv_rho2 } else { 0.0 }
                 };
-                // Q diag(r₁, r₂) Qᵀ with Q's columns the principal axes.
-                let (a, b) = (axes.x_axis, axes.y_axis);
-                outer(a, a) * r(values.x) + outer(b, b) * r(values.y)
+                principal_map(sigma, r)
             }
             ArtificialStress::Component { b } => {
                 let r = |s: Real| if s > 0.0 { -b * s * inv_rho2 } else { 0.0 };
@@ -76,20 +73,17 @@ impl ArtificialStress {
     }
 }
 
-fn outer(a: DVec2, b: DVec2) -> DMat2 {
-    DMat2::from_cols(a * b.x, a * b.y)
-}
-
-/// Eigenvalues and unit eigenvectors (as columns) of a symmetric 2×2 matrix:
-/// tan 2θ = 2σ^{xy}/(σ^{xx} − σ^{yy}).
-fn symmetric_eigen(s: DMat2) -> (DVec2, DMat2) {
-    let (xx, xy, yy) = (s.x_axis.x, s.y_axis.x, s.y_axis.y);
-    let theta = 0.5 * (2.0 * xy).atan2(xx - yy);
-    let (sin, cos) = theta.sin_cos();
-    let a = DVec2::new(cos, sin);
-    let b = DVec2::new(-sin, cos);
-    let value = |v: DVec2| v.dot(s * v);
-    (DVec2::new(value(a), value(b)), DMat2::from_cols(a, b))
+/// Σ_k r(σ_k) e_k e_kᵀ over the principal stresses σ_k and axes e_k of the symmetric σ, through
+/// the spectral projector P₊ = (σ − σ₋I)/(σ₊ − σ₋): r(σ₋) I + (r(σ₊) − r(σ₋)) P₊. No angles are
+/// computed; for a Lipschitz r the quotient stays bounded as σ₊ → σ₋ (and is 0 when they are equal).
+fn principal_map(sigma: DMat2, r: impl Fn(Real) -> Real) -> DMat2 {
+    let (xx, xy, yy) = (sigma.x_axis.x, sigma.y_axis.x, sigma.y_axis.y);
+    let (mean, half_diff) = (0.5 * (xx + yy), 0.5 * (xx - yy));
+    let radius = (half_diff * half_diff + xy * xy).sqrt();
+    let (high, low) = (mean + radius, mean - radius);
+    let (r_high, r_low) = (r(high), r(low));
+    let slope = if radius > 0.0 { (r_high - r_low) / (2.0 * radius) } else { 0.0 };
+    DMat2::IDENTITY * r_low + (sigma - DMat2::IDENTITY * low) * slope
 }
 
 #[cfg(test)]
@@ -97,11 +91,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn eigen_decomposition_reconstructs_the_tensor() {
-        let s = DMat2::from_cols_array(&[3.0, -1.5, -1.5, 0.5]);
-        let (values, q) = symmetric_eigen(s);
-        let back = outer(q.x_axis, q.x_axis) * values.x + outer(q.y_axis, q.y_axis) * values.y;
-        assert!((back - s).abs().to_cols_array().iter().all(|e| *e < 1e-12));
+    fn principal_map_acts_on_the_principal_stresses_of_a_rotated_tensor() {
+        // σ = Q diag(3, −1) Qᵀ with Q a rotation by 0.4 rad; r keeps tension and doubles it.
+        let (sin, cos) = 0.4_f64.sin_cos();
+        let q = DMat2::from_cols(DVec2::new(cos, sin), DVec2::new(-sin, cos));
+        let sigma = q * DMat2::from_diagonal(DVec2::new(3.0, -1.0)) * q.transpose();
+        let r = |s: Real| if s > 0.0 { 2.0 * s } else { 0.0 };
+        let want = q * DMat2::from_diagonal(DVec2::new(6.0, 0.0)) * q.transpose();
+        let got = principal_map(sigma, r);
+        assert!((got - want).abs().to_cols_array().iter().all(|e| *e < 1e-12), "{got:?} vs {want:?}");
+        // The identity map returns σ; an isotropic σ maps to r(σ) I.
+        let back = principal_map(sigma, |s| s);
+        assert!((back - sigma).abs().to_cols_array().iter().all(|e| *e < 1e-12));
+        assert_eq!(principal_map(DMat2::IDENTITY * 2.0, r), DMat2::IDENTITY * 4.0);
     }
 
     #[test]

@@ -9,8 +9,10 @@ use std::f64::consts::PI;
 pub struct Quintic {
     /// Smoothing length h [m].
     pub h: Real,
-    /// α_2D / h⁰ = 7/(478πh²).
+    /// α_2D = 7/(478πh²).
     norm: Real,
+    /// 1/h, so that the pair loop multiplies instead of dividing.
+    inv_h: Real,
 }
 
 impl Quintic {
@@ -18,7 +20,7 @@ impl Quintic {
     pub const SUPPORT: Real = 3.0;
 
     pub fn new(h: Real) -> Self {
-        Self { h, norm: 7.0 / (478.0 * PI * h * h) }
+        Self { h, norm: 7.0 / (478.0 * PI * h * h), inv_h: 1.0 / h }
     }
 
     /// Support radius 3h [m].
@@ -37,20 +39,19 @@ impl Quintic {
     }
 
     /// (W, dW/dr) together: they share the powers (a − q)⁴, which the solver needs once per pair.
+    /// Branch-free (a bracket outside its range is clamped to zero): in a disordered particle
+    /// cloud the branches on q mispredict and cost more than the arithmetic they skip.
     #[inline]
     pub fn w_dw(&self, r: Real) -> (Real, Real) {
-        let q = r / self.h;
+        let q = r * self.inv_h;
         let (mut w, mut dw) = (0.0, 0.0);
         for (a, cw, cd) in [(3.0, 1.0, -5.0), (2.0, -6.0, 30.0), (1.0, 15.0, -75.0)] {
-            if q >= a {
-                break;
-            }
-            let t = a - q;
+            let t = Real::max(a - q, 0.0);
             let t4 = (t * t) * (t * t);
             w += cw * t4 * t;
             dw += cd * t4;
         }
-        (self.norm * w, self.norm / self.h * dw)
+        (self.norm * w, self.norm * self.inv_h * dw)
     }
 
     /// ∇_i W_ij = dW/dr · x_ij / r, with x_ij = x_i − x_j and r = |x_ij| > 0.

@@ -61,7 +61,12 @@ pub struct NeighbourList {
     cell_of: Vec<usize>,
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
+    /// Per block of targets: their neighbours and the count of each target.
+    blocks: Vec<(Vec<u32>, Vec<usize>)>,
 }
+
+/// Targets per block of the parallel search.
+const BLOCK: usize = 256;
 
 impl NeighbourList {
     pub fn of(&self, i: usize) -> &[u32] {
@@ -108,51 +113,56 @@ impl NeighbourList {
             sorted: &self.sorted,
             radius2: radius * radius,
         };
-        // Pass 1: count; pass 2: fill disjoint chunks of the pair array.
-        let counts: Vec<usize> = (0..n_targets)
-            .into_par_iter()
-            .map(|i| {
-                let mut n = 0;
-                search.visit(i, |_| n += 1);
-                n
-            })
-            .collect();
-        self.start.clear();
-        self.start.reserve(n_targets + 1);
-        self.start.push(0);
-        for c in &counts {
-            self.start.push(self.start.last().copied().unwrap_or(0) + c);
-        }
-        self.pairs.clear();
-        self.pairs.resize(self.start[n_targets], 0);
-        par_fill_ranges(&mut self.pairs, &self.start, |i, out| {
-            let mut k = 0;
-            search.visit(i, |pair| {
-                out[k] = pair;
-                k += 1;
-            });
+        // Each block of targets searches once into its own buffer; the buffers are then joined in
+        // block order, so the result does not depend on the thread count.
+        self.blocks.resize_with(n_targets.div_ceil(BLOCK), Default::default);
+        self.blocks.par_iter_mut().enumerate().for_each(|(b, (pairs, counts))| {
+            pairs.clear();
+            counts.clear();
+            for i in b * BLOCK..((b + 1) * BLOCK).min(n_targets) {
+                let before = pairs.len();
+                search.visit(i, |j| pairs.push(j));
+                counts.push(pairs.len() - before);
+            }
         });
+        self.start.clear();
+        self.start.push(0);
+        self.pairs.clear();
+        for (pairs, counts) in &self.blocks {
+            for c in counts {
+                self.start.push(self.start[self.start.len() - 1] + c);
+            }
+            self.pairs.extend_from_slice(pairs);
+        }
     }
 }
 
-/// Calls `f(i, slice)` in parallel for each i, where slice is `data[start[i]..start[i + 1]]`.
-pub fn par_fill_ranges<T: Send>(data: &mut [T], start: &[usize], f: impl Fn(usize, &mut [T]) + Sync) {
-    const CHUNK: usize = 256;
+/// Calls `f(i, slice, value)` in parallel for each i, where slice is `data[start[i]..start[i + 1]]`
+/// and value is `per_target[i]`.
+pub fn par_fill_ranges<T: Send, U: Send>(
+    data: &mut [T],
+    start: &[usize],
+    per_target: &mut [U],
+    f: impl Fn(usize, &mut [T], &mut U) + Sync,
+) {
+    const CHUNK: usize = BLOCK;
     let n = start.len().saturating_sub(1);
     let mut chunks = Vec::with_capacity(n / CHUNK + 1);
-    let mut rest = data;
+    let (mut rest, mut rest_targets) = (data, &mut per_target[..n]);
     let mut offset = 0;
     for c0 in (0..n).step_by(CHUNK) {
         let c1 = (c0 + CHUNK).min(n);
         let (head, tail) = rest.split_at_mut(start[c1] - offset);
-        chunks.push((c0, c1, head));
+        let (targets, targets_tail) = rest_targets.split_at_mut(c1 - c0);
+        chunks.push((c0, c1, head, targets));
         offset = start[c1];
         rest = tail;
+        rest_targets = targets_tail;
     }
-    chunks.into_par_iter().for_each(|(c0, c1, chunk)| {
+    chunks.into_par_iter().for_each(|(c0, c1, chunk, targets)| {
         let base = start[c0];
-        for i in c0..c1 {
-            f(i, &mut chunk[start[i] - base..start[i + 1] - base]);
+        for (i, value) in (c0..c1).zip(targets) {
+            f(i, &mut chunk[start[i] - base..start[i + 1] - base], value);
         }
     });
 }

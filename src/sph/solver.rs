@@ -1,9 +1,14 @@
-//! One rate evaluation and the second-order time step.
+//! The time step: kick–drift–kick (velocity Verlet) with one rate evaluation per step.
 //!
-//! A rate evaluation is a script of stages:
-//! ghosts (mirror particles) → neighbours → kernel values → wall Shepard values (S13) →
-//! velocity gradient (S12) → stresses → rates: continuity (S9), momentum (S10), stress (S11).
-//! The step is the explicit midpoint rule (predictor–corrector) on (x, v, ρ, τ).
+//! A step is a script of stages:
+//! kick v += ½Δt a → drift x += Δt v → ghosts (mirror particles) → neighbours → kernel values →
+//! kinematics: velocity gradient (S12) and continuity (S9) → ρ += Δt Dρ/Dt, τ by S11 →
+//! wall Shepard values (S13) → stresses → momentum (S10) → kick v += ½Δt a.
+//!
+//! Density is advanced with the mid-step velocity between the two kicks, so the acoustic pair
+//! (ρ, v) is integrated like (x, v) in Störmer–Verlet: second order and neutrally stable up to the
+//! acoustic time-step limit. The stress ODE S11 is advanced by the midpoint rule under the
+//! step's velocity gradient.
 
 use super::artificial_stress::{self, ArtificialStress};
 use super::constitutive::Rheology;
@@ -81,20 +86,36 @@ impl FluidState {
         self.x.is_empty()
     }
 
-    /// self = base + dt · R, positions moving with base's velocity (the predictor).
-    fn predict(&mut self, base: &FluidState, dt: Real, r: &Rates) {
-        self.clone_from(base);
-        self.correct(dt, &base.v, r);
+    /// v += dt · a.
+    fn kick(&mut self, dt: Real, accel: &[DVec2]) {
+        self.v.par_iter_mut().zip(accel).for_each(|(v, a)| *v += *a * dt);
     }
 
-    /// self += dt · R, positions moving with `velocity` (the corrector).
-    fn correct(&mut self, dt: Real, velocity: &[DVec2], r: &Rates) {
-        self.x.par_iter_mut().zip(velocity).for_each(|(x, v)| *x += *v * dt);
-        self.v.par_iter_mut().zip(&r.dv).for_each(|(v, a)| *v += *a * dt);
-        self.rho.par_iter_mut().zip(&r.drho).for_each(|(rho, d)| *rho += d * dt);
-        self.tau.par_iter_mut().zip(&r.dtau).for_each(|(tau, d)| *tau += *d * dt);
-        for (tau, d) in self.wall_tau.iter_mut().zip(&r.dtau_wall) {
-            *tau = Wall::without_normal_stress(*tau + *d * dt);
+    /// x += dt · v.
+    fn drift(&mut self, dt: Real, periodic: Option<PeriodicX>) {
+        self.x.par_iter_mut().zip(&self.v).for_each(|(x, v)| {
+            *x += *v * dt;
+            if let Some(p) = periodic {
+                *x = p.wrap_position(*x);
+            }
+        });
+    }
+
+    /// ρ += dt · Dρ/Dt (S9) and τ over dt by the midpoint rule of S11 under the step's velocity
+    /// gradient, from the pair sums of the fluid and then the wall dummies (whose τ is integrated
+    /// with [`WallStress::Constitutive`]).
+    fn advance_material(&mut self, dt: Real, rheology: &Rheology, sums: &[PairSums]) {
+        let midpoint = |k: DMat2, tau: DMat2| {
+            let half = tau + rheology.stress_rate(k, tau) * (0.5 * dt);
+            tau + rheology.stress_rate(k, half) * dt
+        };
+        let (fluid, wall) = sums.split_at(self.x.len());
+        self.rho.par_iter_mut().zip(&mut self.tau).zip(fluid).for_each(|((rho, tau), t)| {
+            *rho += t.drho * dt;
+            *tau = midpoint(t.k, *tau);
+        });
+        for (tau, t) in self.wall_tau.iter_mut().zip(wall) {
+            *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
         }
     }
 }
@@ -159,34 +180,25 @@ pub struct Indicators {
 pub struct StageTimings {
     pub ghosts: Duration,
     pub neighbours: Duration,
-    pub kernel: Duration,
+    /// Kernel values of every pair with the velocity gradient (S12) and continuity (S9).
+    pub kinematics: Duration,
     pub walls: Duration,
-    pub gradient: Duration,
-    pub rates: Duration,
+    /// Stresses and momentum (S10).
+    pub forces: Duration,
     pub integrate: Duration,
 }
 
 impl StageTimings {
-    pub fn stages(&self) -> [(&'static str, Duration); 7] {
+    pub fn stages(&self) -> [(&'static str, Duration); 6] {
         [
             ("ghosts", self.ghosts),
             ("neighbours", self.neighbours),
-            ("kernel", self.kernel),
+            ("kinematics", self.kinematics),
             ("walls", self.walls),
-            ("gradient", self.gradient),
-            ("rates", self.rates),
+            ("forces", self.forces),
             ("integrate", self.integrate),
         ]
     }
-}
-
-/// Time derivatives of the fluid state.
-#[derive(Clone, Debug, Default)]
-struct Rates {
-    drho: Vec<Real>,
-    dv: Vec<DVec2>,
-    dtau: Vec<DMat2>,
-    dtau_wall: Vec<DMat2>,
 }
 
 /// Per-evaluation working memory for all particles (fluid, wall dummies, mirrors).
@@ -198,9 +210,12 @@ struct Scratch {
     v: Vec<DVec2>,
     rho: Vec<Real>,
     p: Vec<Real>,
+    /// m/ρ of every particle.
+    volume: Vec<Real>,
     tau: Vec<DMat2>,
     k: Vec<DMat2>,
-    sigma: Vec<DMat2>,
+    /// σ/ρ² of every particle (the pair term of S10).
+    sigma_rho2: Vec<DMat2>,
     art: Vec<DMat2>,
     /// For each mirror: (fluid source, wall); fixed between neighbour rebuilds.
     mirror_of: Vec<(usize, usize)>,
@@ -209,9 +224,19 @@ struct Scratch {
     built_at: Vec<DVec2>,
     /// W_ij and ∇_i W_ij, aligned with the neighbour pairs.
     kern: Vec<PairKernel>,
-    /// Distance from each fluid particle to its nearest fluid neighbour (∞ when it has none).
-    nearest: Vec<Real>,
-    rates: Rates,
+    /// The pair sums of every fluid and wall particle.
+    sums: Vec<PairSums>,
+}
+
+/// What the kinematics pass gathers for one fluid or wall particle.
+#[derive(Clone, Copy, Debug, Default)]
+struct PairSums {
+    /// Velocity gradient (S12).
+    k: DMat2,
+    /// Dρ/Dt (S9); not used for wall dummies.
+    drho: Real,
+    /// Distance to the nearest fluid neighbour (∞ when it has none; for fluid particles only).
+    nearest: Real,
 }
 
 /// Kernel values of one pair, computed once per evaluation and used by every pass.
@@ -246,7 +271,8 @@ pub struct Solver {
     pub time: Real,
     pub step: u64,
     pub timings: StageTimings,
-    half: FluidState,
+    /// Acceleration of each fluid particle at the current state (S10), for the next first kick.
+    accel: Vec<DVec2>,
     scratch: Scratch,
     min_pair: Real,
 }
@@ -256,7 +282,7 @@ impl Solver {
         let mass = params.eos.rho0 * params.spacing * params.spacing;
         let mut solver = Self {
             mass,
-            half: state.clone(),
+            accel: Vec::new(),
             state,
             params,
             time: 0.0,
@@ -265,9 +291,12 @@ impl Solver {
             scratch: Scratch::default(),
             min_pair: Real::INFINITY,
         };
-        // One evaluation fills the neighbour list, so the indicators hold from step 0.
-        let Self { params, mass, state, scratch, timings, .. } = &mut solver;
-        evaluate(params, *mass, state, scratch, timings, true);
+        // The acceleration of the initial state, for the first kick; it also fills the neighbour
+        // list, so the indicators hold from step 0.
+        let Self { params, mass, state, scratch, timings, accel, .. } = &mut solver;
+        locate(params, *mass, state, scratch, timings, true);
+        kinematics(params, *mass, scratch, timings);
+        forces(params, *mass, state, scratch, timings, accel);
         solver.min_pair = min_fluid_pair(&solver.scratch) / solver.params.spacing;
         solver.timings = StageTimings::default();
         solver
@@ -314,25 +343,24 @@ impl Solver {
             .collect()
     }
 
-    /// Advances one time step with the explicit midpoint rule:
-    /// S* = Sⁿ + ½Δt R(Sⁿ), Sⁿ⁺¹ = Sⁿ + Δt R(S*).
+    /// Advances one time step by kick–drift–kick:
+    /// v½ = vⁿ + ½Δt aⁿ, xⁿ⁺¹ = xⁿ + Δt v½, (ρ, τ)ⁿ⁺¹ from the rates at (xⁿ⁺¹, v½), vⁿ⁺¹ = v½ + ½Δt aⁿ⁺¹.
     pub fn advance(&mut self) -> Result<(), Divergence> {
         let dt = self.params.dt;
-        let Self { params, mass, state, half, scratch, timings, min_pair, .. } = self;
-        // Both evaluations of this step stay within the skin if nothing moves more than
-        // skin/2 − Δt·v_max since the last rebuild.
-        let v_max = state.v.par_iter().map(|v| v.length()).reduce(|| 0.0, Real::max);
-        let rebuild = scratch.max_displacement(state, params.periodic) + dt * v_max >= 0.5 * params.skin;
-        evaluate(params, *mass, state, scratch, timings, rebuild);
+        let Self { params, mass, state, scratch, timings, accel, min_pair, .. } = self;
         let t0 = Instant::now();
-        half.predict(state, 0.5 * dt, &scratch.rates);
+        state.kick(0.5 * dt, accel);
+        state.drift(dt, params.periodic);
         timings.integrate += t0.elapsed();
-        evaluate(params, *mass, half, scratch, timings, false);
+        let rebuild = scratch.max_displacement(state, params.periodic) >= 0.5 * params.skin;
+        locate(params, *mass, state, scratch, timings, rebuild);
+        kinematics(params, *mass, scratch, timings);
         let t0 = Instant::now();
-        state.correct(dt, &half.v, &scratch.rates);
-        if let Some(p) = params.periodic {
-            state.x.par_iter_mut().for_each(|x| *x = p.wrap_position(*x));
-        }
+        state.advance_material(dt, &params.rheology, &scratch.sums);
+        timings.integrate += t0.elapsed();
+        forces(params, *mass, state, scratch, timings, accel);
+        let t0 = Instant::now();
+        state.kick(0.5 * dt, accel);
         *min_pair = min_fluid_pair(scratch) / params.spacing;
         timings.integrate += t0.elapsed();
         self.time += dt;
@@ -405,16 +433,17 @@ fn mirror_sources<'a>(
 }
 
 fn min_fluid_pair(s: &Scratch) -> Real {
-    s.nearest.iter().copied().fold(Real::INFINITY, Real::min)
+    s.sums[..s.n_fluid].iter().fold(Real::INFINITY, |a, t| a.min(t.nearest))
 }
 
 fn closest_pair_particle(s: &Scratch) -> usize {
-    (0..s.nearest.len()).fold(0, |best, i| if s.nearest[i] < s.nearest[best] { i } else { best })
+    let nearest = |i: usize| s.sums[i].nearest;
+    (0..s.n_fluid).fold(0, |best, i| if nearest(i) < nearest(best) { i } else { best })
 }
 
-/// Evaluates the rates of `state` into `scratch.rates`; `rebuild` renews the mirror set and the
-/// neighbour lists (radius 3h + skin).
-fn evaluate(
+/// Places fluid, wall dummies and mirrors at the state's positions and velocities; `rebuild` renews
+/// the mirror set and the neighbour lists (radius 3h + skin).
+fn locate(
     params: &Params,
     mass: Real,
     state: &FluidState,
@@ -428,91 +457,92 @@ fn evaluate(
         s.mirror_of.clear();
         s.mirror_of.extend(mirror_sources(&params.walls, &state.x, reach));
     }
-    assemble_particles(params, state, s);
+    assemble_motion(params, state, s);
+    assemble_material(params, mass, state, s);
     let t1 = Instant::now();
     if rebuild {
         s.neighbours.build(&s.x, s.n_fluid + s.n_wall, reach, params.periodic);
         s.built_at.clone_from(&state.x);
     }
     let t2 = Instant::now();
-    let (kernel, periodic, x, nf) = (params.kernel, params.periodic, &s.x, s.n_fluid);
-    let neighbours = &s.neighbours;
-    s.kern.resize(neighbours.pairs.len(), PairKernel::default());
-    par_fill_ranges(&mut s.kern, &neighbours.start, |i, out| {
-        for (k, &j) in out.iter_mut().zip(neighbours.of(i)) {
-            let x_ij = delta(periodic, x[i], x[j as usize]);
-            let r = x_ij.length();
-            let (w, dw) = kernel.w_dw(r);
-            *k = PairKernel { w, grad_w: Quintic::grad_from(x_ij, r, dw) };
-        }
-    });
-    s.nearest.resize(nf, 0.0);
-    s.nearest.par_iter_mut().enumerate().for_each(|(i, nearest)| {
-        *nearest = neighbours
-            .of(i)
-            .iter()
-            .filter(|&&j| (j as usize) < nf)
-            .map(|&j| delta(periodic, x[i], x[j as usize]).length_squared())
-            .fold(Real::INFINITY, Real::min)
-            .sqrt();
-    });
-    let t3 = Instant::now();
-    wall_values(params, mass, state, s);
-    let t4 = Instant::now();
-    velocity_gradient(mass, s);
-    stresses(params, s);
-    let t5 = Instant::now();
-    fluid_rates(params, mass, s);
-    let t6 = Instant::now();
     timings.ghosts += t1 - t0;
     timings.neighbours += t2 - t1;
-    timings.kernel += t3 - t2;
-    timings.walls += t4 - t3;
-    timings.gradient += t5 - t4;
-    timings.rates += t6 - t5;
 }
 
-/// Lays out fluid, wall dummies and the current mirror set in the scratch arrays. Mirrors (§3.1) copy the
-/// source's ρ, p and τ, take v_m = 2v_o − v_i, and sit at the mirrored position.
-fn assemble_particles(params: &Params, state: &FluidState, s: &mut Scratch) {
-    let eos = params.eos;
+/// The fluid's accelerations (S10) from the current ρ and τ and the located kinematics.
+fn forces(
+    params: &Params,
+    mass: Real,
+    state: &FluidState,
+    s: &mut Scratch,
+    timings: &mut StageTimings,
+    accel: &mut Vec<DVec2>,
+) {
+    let t0 = Instant::now();
+    assemble_material(params, mass, state, s);
+    wall_values(params, state, s);
+    let t1 = Instant::now();
+    stresses(params, s);
+    momentum(params, mass, s, accel);
+    timings.walls += t1 - t0;
+    timings.forces += t1.elapsed();
+}
+
+/// Lays out the positions and velocities of fluid, wall dummies and the current mirror set in the
+/// scratch arrays. Mirrors (§3.1) sit at the mirrored position with v_m = 2v_o − v_i.
+fn assemble_motion(params: &Params, state: &FluidState, s: &mut Scratch) {
     s.n_fluid = state.len();
     s.n_wall = params.walls.iter().map(|w| w.particles.len()).sum();
     s.x.clear();
     s.v.clear();
-    s.rho.clear();
-    s.tau.clear();
     s.x.extend_from_slice(&state.x);
     s.v.extend_from_slice(&state.v);
-    s.rho.extend_from_slice(&state.rho);
-    s.tau.extend_from_slice(&state.tau);
     for wall in &params.walls {
         s.x.extend_from_slice(&wall.particles);
         s.v.extend(std::iter::repeat_n(wall.velocity, wall.particles.len()));
-        s.rho.extend(std::iter::repeat_n(eos.rho0, wall.particles.len()));
-        s.tau.extend(std::iter::repeat_n(DMat2::ZERO, wall.particles.len()));
     }
     for &(i, w) in &s.mirror_of {
         let wall = &params.walls[w];
         s.x.push(wall.reflect(state.x[i]));
         s.v.push(wall.mirror_velocity(state.v[i]));
+    }
+    let n = s.x.len();
+    s.k.resize(n, DMat2::ZERO);
+    s.sigma_rho2.resize(n, DMat2::ZERO);
+    s.art.resize(n, DMat2::ZERO);
+}
+
+/// Lays out ρ, p, m/ρ and τ of the fluid, the wall dummies (ρ₀; p and τ follow in [`wall_values`]) and the
+/// mirrors, which copy their source's.
+fn assemble_material(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+    let eos = params.eos;
+    s.rho.clear();
+    s.tau.clear();
+    s.rho.extend_from_slice(&state.rho);
+    s.tau.extend_from_slice(&state.tau);
+    for wall in &params.walls {
+        s.rho.extend(std::iter::repeat_n(eos.rho0, wall.particles.len()));
+        s.tau.extend(std::iter::repeat_n(DMat2::ZERO, wall.particles.len()));
+    }
+    for &(i, _) in &s.mirror_of {
         s.rho.push(state.rho[i]);
         s.tau.push(state.tau[i]);
     }
-    let n = s.x.len();
+    let n = s.rho.len();
     s.p.resize(n, 0.0);
-    s.p.par_iter_mut().zip(&s.rho).for_each(|(p, &rho)| *p = eos.pressure(rho));
-    s.k.resize(n, DMat2::ZERO);
-    s.sigma.resize(n, DMat2::ZERO);
-    s.art.resize(n, DMat2::ZERO);
+    s.volume.resize(n, 0.0);
+    s.p.par_iter_mut().zip(&mut s.volume).zip(&s.rho).for_each(|((p, volume), &rho)| {
+        *p = eos.pressure(rho);
+        *volume = mass / rho;
+    });
 }
 
 /// S13: wall dummies take p (and, with [`WallStress::Shepard`], τ) as Shepard averages over their
 /// fluid neighbours, A_w = Σ_j (m_j/ρ_j) A_j W_wj / Σ_j (m_j/ρ_j) W_wj; the wall-normal normal
 /// stress is zero. With [`WallStress::Constitutive`] τ_w is the integrated state.
-fn wall_values(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+fn wall_values(params: &Params, state: &FluidState, s: &mut Scratch) {
     let (nf, nw) = (s.n_fluid, s.n_wall);
-    let (neighbours, kern, rho, p_all, tau_all) = (&s.neighbours, &s.kern, &s.rho, &s.p, &s.tau);
+    let (neighbours, kern, volume, p_all, tau_all) = (&s.neighbours, &s.kern, &s.volume, &s.p, &s.tau);
     let values: Vec<(Real, DMat2)> = (nf..nf + nw)
         .into_par_iter()
         .map(|i| {
@@ -521,7 +551,7 @@ fn wall_values(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch)
             for (k, &j) in neighbours.of(i).iter().enumerate() {
                 let j = j as usize;
                 if j < nf {
-                    let vw = mass / rho[j] * kern[base + k].w;
+                    let vw = volume[j] * kern[base + k].w;
                     den += vw;
                     p += vw * p_all[j];
                     tau += tau_all[j] * vw;
@@ -542,25 +572,43 @@ fn wall_values(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch)
     }
 }
 
-/// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij for fluid and wall particles; mirrors take the
-/// reflected gradient of their source, k_m = −k_i R.
-fn velocity_gradient(mass: Real, s: &mut Scratch) {
-    let n_targets = s.n_fluid + s.n_wall;
-    let (neighbours, kern, rho, v) = (&s.neighbours, &s.kern, &s.rho, &s.v);
-    s.k[..n_targets].par_iter_mut().enumerate().for_each(|(i, k)| {
-        let base = neighbours.start[i];
-        let mut acc = DMat2::ZERO;
-        for (n, &j) in neighbours.of(i).iter().enumerate() {
+/// One pass over the pairs of every fluid and wall particle: the kernel values W_ij, ∇_i W_ij
+/// (kept for the later passes), the velocity gradient and the fluid's Dρ/Dt:
+/// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
+/// Mirrors take the reflected gradient of their source, k_m = −k_i R.
+fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
+    let t0 = Instant::now();
+    let (kernel, periodic, nf) = (params.kernel, params.periodic, s.n_fluid);
+    let (neighbours, x, v, volume) = (&s.neighbours, &s.x, &s.v, &s.volume);
+    s.kern.resize(neighbours.pairs.len(), PairKernel::default());
+    s.sums.resize(neighbours.n_targets(), PairSums::default());
+    par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
+        let (mut k, mut d_rho, mut r_min) = (DMat2::ZERO, 0.0, Real::INFINITY);
+        for (pair, &j) in out.iter_mut().zip(neighbours.of(i)) {
             let j = j as usize;
-            let dv = (v[j] - v[i]) * (mass / rho[j]);
-            let g = kern[base + n].grad_w;
-            acc += DMat2::from_cols(dv * g.x, dv * g.y);
+            let x_ij = delta(periodic, x[i], x[j]);
+            let r = x_ij.length();
+            let (w, dw) = kernel.w_dw(r);
+            let g = Quintic::grad_from(x_ij, r, dw);
+            *pair = PairKernel { w, grad_w: g };
+            let v_ji = v[j] - v[i];
+            let dv = v_ji * volume[j];
+            k += DMat2::from_cols(dv * g.x, dv * g.y);
+            d_rho -= mass * v_ji.dot(g);
+            if j < nf {
+                r_min = r_min.min(r);
+            }
         }
-        *k = acc;
+        *sums = PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY } };
     });
+    let n_targets = s.sums.len();
+    for (k, t) in s.k.iter_mut().zip(&s.sums) {
+        *k = t.k;
+    }
     for (m, &(i, _)) in s.mirror_of.iter().enumerate() {
         s.k[n_targets + m] = Wall::mirror_gradient(s.k[i]);
     }
+    timings.kinematics += t0.elapsed();
 }
 
 /// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle.
@@ -568,48 +616,30 @@ fn stresses(params: &Params, s: &mut Scratch) {
     let eta_s = params.rheology.eta_s;
     let art = params.artificial_stress;
     let (p, k, tau, rho) = (&s.p, &s.k, &s.tau, &s.rho);
-    s.sigma.par_iter_mut().zip(&mut s.art).enumerate().for_each(|(i, (sigma, r))| {
-        *sigma = DMat2::IDENTITY * -p[i] + (k[i] + k[i].transpose()) * eta_s + tau[i];
-        *r = art.tensor(*sigma, p[i], rho[i]);
+    s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().for_each(|(i, (sigma_rho2, r))| {
+        let sigma = DMat2::IDENTITY * -p[i] + (k[i] + k[i].transpose()) * eta_s + tau[i];
+        *sigma_rho2 = sigma * (1.0 / (rho[i] * rho[i]));
+        *r = art.tensor(sigma, p[i], rho[i]);
     });
 }
 
-/// Fluid rates: continuity (S9), momentum (S10) with artificial stress, stress transport (S11).
-fn fluid_rates(params: &Params, mass: Real, s: &mut Scratch) {
-    let nf = s.n_fluid;
-    let r = &mut s.rates;
-    r.drho.resize(nf, 0.0);
-    r.dv.resize(nf, DVec2::ZERO);
-    r.dtau.resize(nf, DMat2::ZERO);
-    let (neighbours, kern, rho, v, sigma, art, k, tau) =
-        (&s.neighbours, &s.kern, &s.rho, &s.v, &s.sigma, &s.art, &s.k, &s.tau);
-    let w_r0 = params.kernel.w(params.spacing);
+/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij + F, into `accel`.
+fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
+    let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
+    let inv_w_r0 = 1.0 / params.kernel.w(params.spacing);
     let with_art = params.artificial_stress.is_active();
-    let (force, rheology) = (params.body_force, params.rheology);
-    r.drho.par_iter_mut().zip(&mut r.dv).zip(&mut r.dtau).enumerate().for_each(|(i, ((drho, dv), dtau))| {
+    accel.resize(s.n_fluid, DVec2::ZERO);
+    accel.par_iter_mut().enumerate().for_each(|(i, a)| {
         let base = neighbours.start[i];
-        let s_i = sigma[i] * (1.0 / (rho[i] * rho[i]));
-        let (mut d_rho, mut acc) = (0.0, DVec2::ZERO);
+        let mut acc = DVec2::ZERO;
         for (n, &j) in neighbours.of(i).iter().enumerate() {
-            let (j, PairKernel { w, grad_w: g, .. }) = (j as usize, kern[base + n]);
-            // S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij
-            d_rho += mass * (v[i] - v[j]).dot(g);
-            // S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij + F
-            let mut m_ij = s_i + sigma[j] * (1.0 / (rho[j] * rho[j]));
+            let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
+            let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
             if with_art {
-                let f = artificial_stress::pair_factor(w, w_r0);
-                m_ij += (art[i] + art[j]) * f;
+                m_ij += (art[i] + art[j]) * artificial_stress::pair_factor(w, inv_w_r0);
             }
-            acc += m_ij * g * mass;
+            acc += m_ij * g;
         }
-        *drho = d_rho;
-        *dv = acc + force;
-        // S11 with the 1/λ₁ correction (see Rheology::stress_rate).
-        *dtau = rheology.stress_rate(k[i], tau[i]);
+        *a = acc * mass + params.body_force;
     });
-    // S11 at the wall dummies with their own velocity gradient (WallStress::Constitutive).
-    r.dtau_wall.clear();
-    if params.wall_stress == WallStress::Constitutive {
-        r.dtau_wall.extend((nf..nf + s.n_wall).map(|i| rheology.stress_rate(k[i], tau[i])));
-    }
 }

@@ -160,13 +160,18 @@ impl Run {
     }
 }
 
-/// The solver thread's loop; returns when the UI side hangs up.
+/// The solver thread's loop; returns when the UI side hangs up. It runs on a worker of the rayon
+/// pool, so the solver's parallel loops start from a thread that takes part in them.
 pub fn run(
     case: Case,
     commands: Receiver<Command>,
     frames: SyncSender<Frame>,
     repaint: impl Fn() + Send + 'static,
 ) {
+    rayon::scope(|_| serve(case, commands, frames, repaint))
+}
+
+fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, repaint: impl Fn()) {
     let mut run = Run::new(case);
     let mut paused = false;
     let mut diverged = false;
