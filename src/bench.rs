@@ -34,6 +34,23 @@ pub struct BenchResult {
     pub threads: usize,
     pub particle_steps_per_s: Real,
     pub wall_per_sim_ms: Real,
+    /// Peak resident memory added while the solver was built and run, per fluid particle
+    /// (Linux only: the process's high-water mark VmHWM, reset before the case).
+    pub peak_bytes_per_particle: Option<Real>,
+}
+
+impl BenchResult {
+    /// `case=NAME particles=N threads=T particle_steps_per_s=X ...`
+    pub fn line(&self, name: &str) -> String {
+        let memory = self
+            .peak_bytes_per_particle
+            .map(|b| format!(" peak_bytes_per_particle={b:.0}"))
+            .unwrap_or_default();
+        format!(
+            "case={name} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} wall_s_per_sim_ms={:.4}{memory}",
+            self.particles, self.threads, self.particle_steps_per_s, self.neighbours, self.wall_per_sim_ms
+        )
+    }
 }
 
 /// Runs `case` for its steps `repeats` times in a pool of `threads` and keeps the median rate.
@@ -44,26 +61,68 @@ pub fn measure(c: &BenchCase, threads: usize, repeats: usize) -> anyhow::Result<
     pool.install(|| {
         let mut rates = Vec::new();
         let mut last = None;
-        for _ in 0..repeats {
+        for _ in 0..repeats.max(1) {
+            let baseline = memory::reset_peak();
             let mut solver = scenario::build(&case);
             let start = Instant::now();
             for _ in 0..c.steps {
                 solver.advance()?;
             }
             let secs = start.elapsed().as_secs_f64();
-            rates.push(solver.n_fluid() as Real * c.steps as Real / secs);
-            last = Some((solver, secs));
+            let n = solver.n_fluid();
+            let peak = baseline.zip(memory::peak()).map(|(b, p)| p.saturating_sub(b) as Real / n as Real);
+            rates.push(n as Real * c.steps as Real / secs);
+            last =
+                Some((n, solver.mean_neighbours(), secs / (c.steps as Real * solver.params.dt * 1e3), peak));
         }
         rates.sort_by(Real::total_cmp);
-        let (solver, secs) = last.ok_or_else(|| anyhow::anyhow!("no repeat ran"))?;
+        let (particles, neighbours, wall_per_sim_ms, peak_bytes_per_particle) =
+            last.ok_or_else(|| anyhow::anyhow!("no repeat ran"))?;
         Ok(BenchResult {
-            particles: solver.n_fluid(),
-            neighbours: solver.mean_neighbours(),
+            particles,
+            neighbours,
             threads,
             particle_steps_per_s: rates[rates.len() / 2],
-            wall_per_sim_ms: secs / (c.steps as Real * solver.params.dt * 1e3),
+            wall_per_sim_ms,
+            peak_bytes_per_particle,
         })
     })
+}
+
+/// The render line and every case with 1 and 2 threads whose name contains `only`, one line each.
+pub fn report(only: Option<&str>, repeats: usize, mut line: impl FnMut(String)) -> anyhow::Result<()> {
+    if only.is_none_or(|o| "render".contains(o)) {
+        let (n, s) = render_seconds(5 * repeats.max(1))?;
+        line(format!("case=render-drop-ptt particles={n} frame=1280x720 seconds_per_frame={s:.4}"));
+    }
+    for case in CASES.iter().filter(|c| only.is_none_or(|o| c.name.contains(o))) {
+        for threads in [1, 2] {
+            let r = measure(case, threads, repeats).map_err(|e| e.context(format!("bench {}", case.name)))?;
+            line(r.line(case.name));
+        }
+    }
+    Ok(())
+}
+
+/// The process's resident memory from /proc/self (Linux); `None` elsewhere.
+mod memory {
+    fn status_kib(field: &str) -> Option<u64> {
+        let status = std::fs::read_to_string("/proc/self/status").ok()?;
+        let line = status.lines().find(|l| l.starts_with(field))?;
+        line[field.len()..].trim().trim_end_matches("kB").trim().parse().ok()
+    }
+
+    /// Resets the high-water mark to the current resident size (writing 5 to clear_refs) and
+    /// returns that size [bytes].
+    pub fn reset_peak() -> Option<u64> {
+        std::fs::write("/proc/self/clear_refs", "5").ok()?;
+        status_kib("VmRSS:").map(|k| k * 1024)
+    }
+
+    /// Peak resident size since the last reset [bytes].
+    pub fn peak() -> Option<u64> {
+        status_kib("VmHWM:").map(|k| k * 1024)
+    }
 }
 
 /// Median time to render one 1280×720 frame of the paper-resolution PTT drop (7 854 particles),

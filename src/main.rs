@@ -165,37 +165,13 @@ fn soak_main(steps: u64, every: u64) -> ExitCode {
 }
 
 fn bench_main(only: Option<&str>, repeats: usize) -> ExitCode {
-    if only.is_none_or(|o| "render".contains(o)) {
-        match ptt_sph::bench::render_seconds(5 * repeats.max(1)) {
-            Ok((n, s)) => {
-                println!("case=render-drop-ptt particles={n} frame=1280x720 seconds_per_frame={s:.4}")
-            }
-            Err(e) => {
-                eprintln!("error: bench render: {e:#}");
-                return ExitCode::FAILURE;
-            }
+    match ptt_sph::bench::report(only, repeats, |line| println!("{line}")) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
         }
     }
-    for case in ptt_sph::bench::CASES.iter().filter(|c| only.is_none_or(|o| c.name.contains(o))) {
-        for threads in [1, 2] {
-            match ptt_sph::bench::measure(case, threads, repeats.max(1)) {
-                Ok(r) => println!(
-                    "case={} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} wall_s_per_sim_ms={:.4}",
-                    case.name,
-                    r.particles,
-                    r.threads,
-                    r.particle_steps_per_s,
-                    r.neighbours,
-                    r.wall_per_sim_ms
-                ),
-                Err(e) => {
-                    eprintln!("error: bench {}: {e:#}", case.name);
-                    return ExitCode::FAILURE;
-                }
-            }
-        }
-    }
-    ExitCode::SUCCESS
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
