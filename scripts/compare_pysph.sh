@@ -13,10 +13,22 @@ if [ ! -x "$VENV/bin/python" ]; then
 fi
 cargo build --release -q
 export OMP_NUM_THREADS="$THREADS"
-pysph_line=$("$VENV/bin/python" scripts/pysph_poiseuille_rate.py | grep '^code=pysph')
-ours_line=$(target/release/ptt-sph bench --only channel-newtonian --repeats 3 | grep "threads=$THREADS ")
-echo "$pysph_line"
-echo "$ours_line"
-pysph=$(echo "$pysph_line" | sed -E 's/.*particle_steps_per_s=([0-9.]+).*/\1/')
-ours=$(echo "$ours_line" | sed -E 's/.*particle_steps_per_s=([0-9.]+).*/\1/')
-python3 -c "print(f'ratio ptt-sph/pysph = {$ours / $pysph:.2f} with $THREADS threads')"
+# The machine is shared and its speed drifts by tens of percent over minutes, so each round measures
+# PySPH and then ptt-sph back to back, and the median of the rounds' ratios is the result.
+ROUNDS="${ROUNDS:-3}"
+ratios=()
+for round in $(seq "$ROUNDS"); do
+    pysph_line=$("$VENV/bin/python" scripts/pysph_poiseuille_rate.py | grep '^code=pysph')
+    ours_line=$(target/release/ptt-sph bench --only channel-newtonian --repeats 3 | grep "threads=$THREADS ")
+    echo "round $round: $pysph_line"
+    echo "round $round: $ours_line"
+    pysph=$(echo "$pysph_line" | sed -E 's/.*particle_steps_per_s=([0-9.]+).*/\1/')
+    ours=$(echo "$ours_line" | sed -E 's/.*particle_steps_per_s=([0-9.]+).*/\1/')
+    ratios+=("$(python3 -c "print($ours / $pysph)")")
+done
+python3 -c "
+import statistics, sys
+r = sorted(float(x) for x in sys.argv[1:])
+print('ratios ' + ' '.join(f'{x:.2f}' for x in r))
+print(f'ratio ptt-sph/pysph = {statistics.median(r):.2f} (median of {len(r)} rounds) with $THREADS threads')
+" "${ratios[@]}"

@@ -22,7 +22,7 @@ pub const CASES: [BenchCase; 3] = [
         name: "channel-newtonian",
         file: "cases/poiseuille_newtonian.toml",
         overrides: &["channel.length=0.4", "discretisation.spacing=0.0025"],
-        steps: 20,
+        steps: 60,
     },
     BenchCase { name: "drop-ptt", file: "cases/drop_ptt.toml", overrides: &[], steps: 40 },
 ];
@@ -34,21 +34,23 @@ pub struct BenchResult {
     pub threads: usize,
     pub particle_steps_per_s: Real,
     pub wall_per_sim_ms: Real,
-    /// Peak resident memory added while the solver was built and run, per fluid particle
-    /// (Linux only: the process's high-water mark VmHWM, reset before the case).
-    pub peak_bytes_per_particle: Option<Real>,
+    /// Peak heap added while the solver was built and run, per fluid particle [bytes]; the
+    /// solver's whole working memory (state, walls, mirrors, neighbour lists, pair kernels).
+    pub peak_heap_bytes_per_particle: Real,
 }
 
 impl BenchResult {
     /// `case=NAME particles=N threads=T particle_steps_per_s=X ...`
     pub fn line(&self, name: &str) -> String {
-        let memory = self
-            .peak_bytes_per_particle
-            .map(|b| format!(" peak_bytes_per_particle={b:.0}"))
-            .unwrap_or_default();
         format!(
-            "case={name} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} wall_s_per_sim_ms={:.4}{memory}",
-            self.particles, self.threads, self.particle_steps_per_s, self.neighbours, self.wall_per_sim_ms
+            "case={name} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} \
+             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={:.0}",
+            self.particles,
+            self.threads,
+            self.particle_steps_per_s,
+            self.neighbours,
+            self.wall_per_sim_ms,
+            self.peak_heap_bytes_per_particle
         )
     }
 }
@@ -70,13 +72,13 @@ pub fn measure(c: &BenchCase, threads: usize, repeats: usize) -> anyhow::Result<
             }
             let secs = start.elapsed().as_secs_f64();
             let n = solver.n_fluid();
-            let peak = baseline.zip(memory::peak()).map(|(b, p)| p.saturating_sub(b) as Real / n as Real);
+            let peak = memory::peak().saturating_sub(baseline) as Real / n as Real;
             rates.push(n as Real * c.steps as Real / secs);
             last =
                 Some((n, solver.mean_neighbours(), secs / (c.steps as Real * solver.params.dt * 1e3), peak));
         }
         rates.sort_by(Real::total_cmp);
-        let (particles, neighbours, wall_per_sim_ms, peak_bytes_per_particle) =
+        let (particles, neighbours, wall_per_sim_ms, peak_heap_bytes_per_particle) =
             last.ok_or_else(|| anyhow::anyhow!("no repeat ran"))?;
         Ok(BenchResult {
             particles,
@@ -84,7 +86,7 @@ pub fn measure(c: &BenchCase, threads: usize, repeats: usize) -> anyhow::Result<
             threads,
             particle_steps_per_s: rates[rates.len() / 2],
             wall_per_sim_ms,
-            peak_bytes_per_particle,
+            peak_heap_bytes_per_particle,
         })
     })
 }
@@ -104,24 +106,57 @@ pub fn report(only: Option<&str>, repeats: usize, mut line: impl FnMut(String)) 
     Ok(())
 }
 
-/// The process's resident memory from /proc/self (Linux); `None` elsewhere.
-mod memory {
-    fn status_kib(field: &str) -> Option<u64> {
-        let status = std::fs::read_to_string("/proc/self/status").ok()?;
-        let line = status.lines().find(|l| l.starts_with(field))?;
-        line[field.len()..].trim().trim_end_matches("kB").trim().parse().ok()
+/// Heap bytes of the whole process, counted by the global allocator (installed in lib.rs).
+pub mod memory {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
+    /// The system allocator with a count of live and peak bytes.
+    pub struct Counting;
+
+    static LIVE: AtomicUsize = AtomicUsize::new(0);
+    static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+    fn grew(bytes: usize) {
+        let now = LIVE.fetch_add(bytes, Relaxed) + bytes;
+        PEAK.fetch_max(now, Relaxed);
     }
 
-    /// Resets the high-water mark to the current resident size (writing 5 to clear_refs) and
-    /// returns that size [bytes].
-    pub fn reset_peak() -> Option<u64> {
-        std::fs::write("/proc/self/clear_refs", "5").ok()?;
-        status_kib("VmRSS:").map(|k| k * 1024)
+    // SAFETY: every call is passed on unchanged to the system allocator; only counters are added.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            let p = unsafe { System.alloc(layout) };
+            if !p.is_null() {
+                grew(layout.size());
+            }
+            p
+        }
+
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            unsafe { System.dealloc(ptr, layout) };
+            LIVE.fetch_sub(layout.size(), Relaxed);
+        }
+
+        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+            let p = unsafe { System.realloc(ptr, layout, new_size) };
+            if !p.is_null() {
+                LIVE.fetch_sub(layout.size(), Relaxed);
+                grew(new_size);
+            }
+            p
+        }
     }
 
-    /// Peak resident size since the last reset [bytes].
-    pub fn peak() -> Option<u64> {
-        status_kib("VmHWM:").map(|k| k * 1024)
+    /// Sets the peak to the live heap and returns it [bytes].
+    pub fn reset_peak() -> usize {
+        let now = LIVE.load(Relaxed);
+        PEAK.store(now, Relaxed);
+        now
+    }
+
+    /// Largest live heap since the last reset [bytes].
+    pub fn peak() -> usize {
+        PEAK.load(Relaxed)
     }
 }
 

@@ -12,3 +12,7 @@ pub mod render;
 pub mod scenario;
 pub mod sph;
 pub mod ui;
+
+/// Counts heap bytes for `ptt-sph bench` (peak memory per particle); otherwise the system allocator.
+#[global_allocator]
+static ALLOCATOR: bench::memory::Counting = bench::memory::Counting;

@@ -8,6 +8,15 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Exit codes fixed by the interface.
+
+/// println! that ignores a closed stdout (`ptt-sph bench | head -1`) instead of panicking on it.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($arg)*);
+    }};
+}
+
 const EXIT_INVALID: u8 = 2;
 const EXIT_DIVERGED: u8 = 3;
 
@@ -112,7 +121,7 @@ fn figures_main(out: &std::path::Path, quick: bool) -> ExitCode {
     match ptt_sph::figures::figures(out, quick, |m| eprintln!("{m} ({:.0} s)", start.elapsed().as_secs_f64()))
     {
         Ok(()) => {
-            println!("figures in {} after {:.0} s", out.display(), start.elapsed().as_secs_f64());
+            say!("figures in {} after {:.0} s", out.display(), start.elapsed().as_secs_f64());
             ExitCode::SUCCESS
         }
         Err(e) => sweep_exit(e),
@@ -141,7 +150,7 @@ fn sweep_main(
         out.map(PathBuf::from).unwrap_or_else(|| PathBuf::from("out").join(format!("sweep_{stem}_{key}")));
     match ptt_sph::figures::sweep(case, set, key.trim(), &values, &out, frames) {
         Ok(points) => {
-            println!("{} runs in {}: sweep.csv, sweep.png", points.len(), out.display());
+            say!("{} runs in {}: sweep.csv, sweep.png", points.len(), out.display());
             ExitCode::SUCCESS
         }
         Err(e) => sweep_exit(e),
@@ -150,9 +159,15 @@ fn sweep_main(
 
 fn soak_main(steps: u64, every: u64) -> ExitCode {
     let result = ptt_sph::bench::soak(steps, every, |r| {
-        println!(
+        say!(
             "step={} t={:.3} mass_change={:.3e} mean_density_drift={:.3e} tau_xy_antisymmetry={:.3e} u_asymmetry={:.3e} max_v={:.3e}",
-            r.step, r.time, r.mass_change, r.mean_density_drift, r.tau_antisymmetry, r.u_asymmetry, r.max_v
+            r.step,
+            r.time,
+            r.mass_change,
+            r.mean_density_drift,
+            r.tau_antisymmetry,
+            r.u_asymmetry,
+            r.max_v
         )
     });
     match result {
@@ -165,7 +180,7 @@ fn soak_main(steps: u64, every: u64) -> ExitCode {
 }
 
 fn bench_main(only: Option<&str>, repeats: usize) -> ExitCode {
-    match ptt_sph::bench::report(only, repeats, |line| println!("{line}")) {
+    match ptt_sph::bench::report(only, repeats, |line| say!("{line}")) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
@@ -295,7 +310,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
     bar.finish_and_clear();
     match result {
         Ok(s) => {
-            println!(
+            say!(
                 "{}: {} steps to t = {:.6} s in {:.1} s wall ({} fluid particles); results in {}",
                 s.case_name,
                 s.steps,
@@ -305,11 +320,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
                 out.display()
             );
             if let Some(e) = s.max_u_p2_error {
-                println!(
-                    "max |u_p2 - reference| = {:.3}% of U ({})",
-                    100.0 * e,
-                    s.reference.unwrap_or_default()
-                );
+                say!("max |u_p2 - reference| = {:.3}% of U ({})", 100.0 * e, s.reference.unwrap_or_default());
             }
             ExitCode::SUCCESS
         }

@@ -380,15 +380,14 @@ impl Solver {
         }
     }
 
-    /// Stops the run when a watched quantity leaves its bounds.
+    /// Stops the run when a watched quantity leaves its bounds (the lowest-numbered particle is
+    /// named, whatever the thread count).
     fn check(&self) -> Result<(), Divergence> {
         let g = &self.params.guard;
         let rho0 = self.params.eos.rho0;
         let s = &self.state;
-        let fail = |particle, quantity, value, limit| {
-            Err(Divergence { step: self.step, time: self.time, particle, quantity, value, limit })
-        };
-        for i in 0..s.len() {
+        let (lo, hi) = g.domain;
+        let problem = |i: usize| {
             let finite = [
                 ("position", s.x[i].is_finite()),
                 ("velocity", s.v[i].is_finite()),
@@ -396,22 +395,28 @@ impl Solver {
                 ("polymer stress", s.tau[i].is_finite()),
             ];
             if let Some((field, _)) = finite.iter().find(|(_, ok)| !ok) {
-                return fail(i, Quantity::NonFinite(field), Real::NAN, 0.0);
+                return Some((Quantity::NonFinite(field), Real::NAN, 0.0));
             }
             let dev = (s.rho[i] / rho0 - 1.0).abs();
             if dev > g.max_density_deviation {
-                return fail(i, Quantity::DensityDeviation, dev, g.max_density_deviation);
+                return Some((Quantity::DensityDeviation, dev, g.max_density_deviation));
             }
-            let (lo, hi) = g.domain;
             let x = s.x[i];
             if x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y {
                 let c = if x.y < lo.y || x.y > hi.y { x.y } else { x.x };
-                return fail(i, Quantity::LeftDomain, c, 0.0);
+                return Some((Quantity::LeftDomain, c, 0.0));
             }
+            None
+        };
+        let fail = |particle, (quantity, value, limit)| {
+            Err(Divergence { step: self.step, time: self.time, particle, quantity, value, limit })
+        };
+        if let Some((i, what)) = (0..s.len()).into_par_iter().find_map_first(|i| problem(i).map(|q| (i, q))) {
+            return fail(i, what);
         }
         if self.min_pair < g.min_pair_distance {
             let i = closest_pair_particle(&self.scratch);
-            return fail(i, Quantity::Clustering, self.min_pair, g.min_pair_distance);
+            return fail(i, (Quantity::Clustering, self.min_pair, g.min_pair_distance));
         }
         Ok(())
     }
