@@ -7,8 +7,6 @@ use ptt_sph::render::{Field, FrameSettings};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Exit codes fixed by the interface.
-
 /// println! that ignores a closed stdout (`ptt-sph bench | head -1`) instead of panicking on it.
 macro_rules! say {
     ($($arg:tt)*) => {{
@@ -17,6 +15,7 @@ macro_rules! say {
     }};
 }
 
+/// Exit codes fixed by the interface.
 const EXIT_INVALID: u8 = 2;
 const EXIT_DIVERGED: u8 = 3;
 
