@@ -365,14 +365,15 @@ pub fn figures(out: &Path, quick: bool, mut log: impl FnMut(&str)) -> Result<(),
     for p in &pts {
         w.push(Series::solid(
             format!("ε = {}", p.value),
-            Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "width"),
+            Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "body_width"),
         ));
     }
+    // The body's width: a particle shed from the rim would otherwise set the x-extent.
     line_chart(
         &out.join("fig7_drop_width.png"),
-        "Fig 7: PTT drop width for several ε",
+        "Fig 7: PTT drop width (body) for several ε",
         "t [s]",
-        "width [m]",
+        "body width [m]",
         &w,
     )
     .map_err(io)?;

@@ -95,7 +95,7 @@ fn newtonian_follows_the_series() {
 #[test]
 fn error_decreases_with_resolution() {
     // Oldroyd-B to t = 2 in a 0.24-long box (a whole number of spacings for both): the max error at
-    // r₀ = 0.02 must be below the one at r₀ = 0.04 (measured: 2.09 % and 1.19 % of U to t = 5).
+    // r₀ = 0.02 must be below the one at r₀ = 0.04 (measured: 2.00 % and 1.16 % of U to t = 5).
     let error = |r0: &str| {
         let c = case(
             "cases/poiseuille_oldroyd_b.toml",

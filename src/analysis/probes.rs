@@ -2,6 +2,7 @@
 
 use super::analytical::{Channel, LineReference};
 use crate::case::{Case, Geometry};
+use crate::sph::neighbours::NeighbourList;
 use crate::sph::{Constitutive, Real, Rheology, Solver};
 use glam::{DMat2, DVec2};
 
@@ -143,10 +144,18 @@ pub fn channel_probes(solver: &Solver, height: Real, reference: Option<&Referenc
     ProbeRow { values }
 }
 
-/// Drop probes: extents, centroid height and vertical velocity, kinetic energy.
+/// Drop probes: extents, centroid height and vertical velocity, kinetic energy, and the width of the
+/// drop's body (its largest cluster) beside the x-extent of every particle.
 pub fn drop_probes(solver: &Solver) -> ProbeRow {
     let s = &solver.state;
     let n = s.len() as Real;
+    let body = largest_cluster(&s.x, solver.params.kernel.radius());
+    let (body_lo, body_hi) =
+        s.x.iter()
+            .zip(&body)
+            .filter(|(_, in_body)| **in_body)
+            .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), (x, _)| (lo.min(x.x), hi.max(x.x)));
+    let shed = body.iter().filter(|in_body| !**in_body).count();
     let (lo, hi) =
         s.x.iter().fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
             (lo.min(x), hi.max(x))
@@ -166,9 +175,38 @@ pub fn drop_probes(solver: &Solver) -> ProbeRow {
         ("x_min", lo.x),
         ("x_max", hi.x),
         ("y_min", lo.y),
+        ("body_width", body_hi - body_lo),
+        ("shed", shed as Real),
     ];
     push_indicators(solver, &mut values);
     ProbeRow { values }
+}
+
+/// Marks the largest set of particles connected through pairs closer than `radius` (ties: the set
+/// holding the lowest index). Particles shed from a drop's rim leave this set.
+pub fn largest_cluster(x: &[DVec2], radius: Real) -> Vec<bool> {
+    let mut list = NeighbourList::default();
+    list.build(x, x.len(), radius, None);
+    let mut root: Vec<usize> = (0..x.len()).collect();
+    fn find(root: &mut [usize], mut i: usize) -> usize {
+        while root[i] != i {
+            root[i] = root[root[i]];
+            i = root[i];
+        }
+        i
+    }
+    for i in 0..x.len() {
+        for &j in list.of(i) {
+            let (a, b) = (find(&mut root, i), find(&mut root, j as usize));
+            root[a.max(b)] = a.min(b);
+        }
+    }
+    let mut size = vec![0usize; x.len()];
+    for i in 0..x.len() {
+        size[find(&mut root, i)] += 1;
+    }
+    let biggest = (0..x.len()).fold(0, |best, r| if size[r] > size[best] { r } else { best });
+    (0..x.len()).map(|i| find(&mut root, i) == biggest).collect()
 }
 
 fn push_indicators(solver: &Solver, values: &mut Vec<(&'static str, Real)>) {
@@ -197,4 +235,22 @@ pub fn channel_profile(solver: &Solver, height: Real, n: usize) -> Vec<[Real; 5]
             [y, v.x, tau.y_axis.x, tau.x_axis.x, tau.y_axis.y]
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_largest_cluster_excludes_shed_particles() {
+        // A row of 10 particles 1 apart, a pair 5 beyond it and a lone particle: radius 1.5.
+        let mut x: Vec<DVec2> = (0..10).map(|i| DVec2::new(i as Real, 0.0)).collect();
+        x.extend([DVec2::new(14.0, 0.0), DVec2::new(15.0, 0.0), DVec2::new(-9.0, 3.0)]);
+        let body = largest_cluster(&x, 1.5);
+        assert_eq!(body.iter().filter(|b| **b).count(), 10);
+        assert!(body[..10].iter().all(|b| *b) && !body[10] && !body[11] && !body[12]);
+        // Joined by one particle in the gap, everything but the lone one is a single cluster.
+        x.extend([DVec2::new(10.4, 0.0), DVec2::new(11.7, 0.0), DVec2::new(13.0, 0.0)]);
+        assert_eq!(largest_cluster(&x, 1.5).iter().filter(|b| **b).count(), 15);
+    }
 }

@@ -438,7 +438,7 @@ fn mirror_sources<'a>(
 }
 
 fn min_fluid_pair(s: &Scratch) -> Real {
-    s.sums[..s.n_fluid].iter().fold(Real::INFINITY, |a, t| a.min(t.nearest))
+    s.sums[..s.n_fluid].par_iter().map(|t| t.nearest).reduce(|| Real::INFINITY, Real::min)
 }
 
 fn closest_pair_particle(s: &Scratch) -> usize {
@@ -463,7 +463,7 @@ fn locate(
         s.mirror_of.extend(mirror_sources(&params.walls, &state.x, reach));
     }
     assemble_motion(params, state, s);
-    assemble_material(params, mass, state, s);
+    assemble_volume(params, mass, state, s);
     let t1 = Instant::now();
     if rebuild {
         s.neighbours.build(&s.x, s.n_fluid + s.n_wall, reach, params.periodic);
@@ -515,6 +515,17 @@ fn assemble_motion(params: &Params, state: &FluidState, s: &mut Scratch) {
     s.k.resize(n, DMat2::ZERO);
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
+}
+
+/// The volumes m/ρ of fluid, wall dummies (ρ₀) and mirrors (their source's ρ), which are all the
+/// kinematics pass needs of the material state.
+fn assemble_volume(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+    s.volume.clear();
+    s.volume.extend(state.rho.iter().map(|rho| mass / rho));
+    for wall in &params.walls {
+        s.volume.extend(std::iter::repeat_n(mass / params.eos.rho0, wall.particles.len()));
+    }
+    s.volume.extend(s.mirror_of.iter().map(|&(i, _)| mass / state.rho[i]));
 }
 
 /// Lays out ρ, p, m/ρ and τ of the fluid, the wall dummies (ρ₀; p and τ follow in [`wall_values`]) and the
@@ -607,9 +618,7 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
         *sums = PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY } };
     });
     let n_targets = s.sums.len();
-    for (k, t) in s.k.iter_mut().zip(&s.sums) {
-        *k = t.k;
-    }
+    s.k[..n_targets].par_iter_mut().zip(&s.sums).for_each(|(k, t)| *k = t.k);
     for (m, &(i, _)) in s.mirror_of.iter().enumerate() {
         s.k[n_targets + m] = Wall::mirror_gradient(s.k[i]);
     }
