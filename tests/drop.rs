@@ -21,13 +21,9 @@ fn history(c: &Case, every: u64) -> (Vec<[Real; 5]>, Solver) {
     let mut h = vec![];
     let solver = simulate(c, |s| {
         if s.step % every == 0 {
-            h.push([
-                s.time,
-                value(s, "width"),
-                value(s, "min_pair_r0"),
-                value(s, "x_min") + value(s, "x_max"),
-                value(s, "cx"),
-            ]);
+            let row = drop_probes(s);
+            let get = |name| row.values.iter().find(|(k, _)| *k == name).map(|(_, v)| *v).expect("probe");
+            h.push([s.time, get("width"), get("min_pair_r0"), get("x_min") + get("x_max"), get("cx")]);
         }
     })
     .expect("the drop run stays stable");
