@@ -114,9 +114,9 @@ impl FluidState {
             *rho += t.drho * dt;
             *tau = midpoint(t.k, *tau);
         });
-        for (tau, t) in self.wall_tau.iter_mut().zip(wall) {
+        self.wall_tau.par_iter_mut().zip(wall).for_each(|(tau, t)| {
             *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
-        }
+        });
     }
 }
 
@@ -558,34 +558,30 @@ fn assemble_material(params: &Params, mass: Real, state: &FluidState, s: &mut Sc
 /// stress is zero. With [`WallStress::Constitutive`] τ_w is the integrated state.
 fn wall_values(params: &Params, state: &FluidState, s: &mut Scratch) {
     let (nf, nw) = (s.n_fluid, s.n_wall);
-    let (neighbours, kern, volume, p_all, tau_all) = (&s.neighbours, &s.kern, &s.volume, &s.p, &s.tau);
-    let values: Vec<(Real, DMat2)> = (nf..nf + nw)
-        .into_par_iter()
-        .map(|i| {
-            let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
-            let base = neighbours.start[i];
-            for (k, &j) in neighbours.of(i).iter().enumerate() {
-                let j = j as usize;
-                if j < nf {
-                    let vw = volume[j] * kern[base + k].w;
-                    den += vw;
-                    p += vw * p_all[j];
-                    tau += tau_all[j] * vw;
-                }
+    let (p_fluid, p_wall) = s.p.split_at_mut(nf);
+    let (tau_fluid, tau_wall) = s.tau.split_at_mut(nf);
+    let (neighbours, kern, volume) = (&s.neighbours, &s.kern, &s.volume);
+    p_wall[..nw].par_iter_mut().zip(&mut tau_wall[..nw]).enumerate().for_each(|(w, (p_w, tau_w))| {
+        let i = nf + w;
+        let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
+        let base = neighbours.start[i];
+        for (k, &j) in neighbours.of(i).iter().enumerate() {
+            let j = j as usize;
+            if j < nf {
+                let vw = volume[j] * kern[base + k].w;
+                den += vw;
+                p += vw * p_fluid[j];
+                tau += tau_fluid[j] * vw;
             }
-            let tau = match params.wall_stress {
-                WallStress::Constitutive => state.wall_tau[i - nf],
-                WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
-                WallStress::Shepard => DMat2::ZERO,
-            };
-            let p = if den > 0.0 { p / den } else { params.eos.p_b };
-            (p, Wall::without_normal_stress(tau))
-        })
-        .collect();
-    for (k, (p, tau)) in values.into_iter().enumerate() {
-        s.p[nf + k] = p;
-        s.tau[nf + k] = tau;
-    }
+        }
+        let tau = match params.wall_stress {
+            WallStress::Constitutive => state.wall_tau[w],
+            WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
+            WallStress::Shepard => DMat2::ZERO,
+        };
+        *p_w = if den > 0.0 { p / den } else { params.eos.p_b };
+        *tau_w = Wall::without_normal_stress(tau);
+    });
 }
 
 /// One pass over the pairs of every fluid and wall particle: the kernel values W_ij, ∇_i W_ij
