@@ -584,6 +584,9 @@ fn wall_values(params: &Params, state: &FluidState, s: &mut Scratch) {
     });
 }
 
+/// Pairs per block of the kinematics pass.
+const LANES: usize = 8;
+
 /// One pass over the pairs of every fluid and wall particle: the kernel values W_ij, ∇_i W_ij
 /// (kept for the later passes), the velocity gradient and the fluid's Dρ/Dt:
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
@@ -596,19 +599,33 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
     s.sums.resize(neighbours.n_targets(), PairSums::default());
     par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
         let (mut k, mut d_rho, mut r_min) = (DMat2::ZERO, 0.0, Real::INFINITY);
-        for (pair, &j) in out.iter_mut().zip(neighbours.of(i)) {
-            let j = j as usize;
-            let x_ij = delta(periodic, x[i], x[j]);
-            let r = x_ij.length();
-            let (w, dw) = kernel.w_dw(r);
-            let g = Quintic::grad_from(x_ij, r, dw);
-            *pair = PairKernel { w, grad_w: g };
-            let v_ji = v[j] - v[i];
-            let dv = v_ji * volume[j];
-            k += DMat2::from_cols(dv * g.x, dv * g.y);
-            d_rho -= mass * v_ji.dot(g);
-            if j < nf {
-                r_min = r_min.min(r);
+        // The kernel values of a block of pairs are computed lane by lane over fixed-size arrays,
+        // which the compiler turns into packed square roots and divisions; the sums then run in
+        // pair order as before.
+        for (block, js) in out.chunks_mut(LANES).zip(neighbours.of(i).chunks(LANES)) {
+            let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+            for (n, &j) in js.iter().enumerate() {
+                let d = delta(periodic, x[i], x[j as usize]);
+                (dx[n], dy[n]) = (d.x, d.y);
+            }
+            let (mut r, mut w, mut f) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+            for n in 0..LANES {
+                r[n] = (dx[n] * dx[n] + dy[n] * dy[n]).sqrt();
+                let dw;
+                (w[n], dw) = kernel.w_dw(r[n]);
+                f[n] = if r[n] > 0.0 { dw / r[n] } else { 0.0 };
+            }
+            for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {
+                let j = j as usize;
+                let g = DVec2::new(dx[n] * f[n], dy[n] * f[n]);
+                *pair = PairKernel { w: w[n], grad_w: g };
+                let v_ji = v[j] - v[i];
+                let dv = v_ji * volume[j];
+                k += DMat2::from_cols(dv * g.x, dv * g.y);
+                d_rho -= mass * v_ji.dot(g);
+                if j < nf {
+                    r_min = r_min.min(r[n]);
+                }
             }
         }
         *sums = PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY } };
