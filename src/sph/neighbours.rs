@@ -61,6 +61,8 @@ pub struct NeighbourList {
     cell_of: Vec<usize>,
     cell_start: Vec<usize>,
     sorted: Vec<u32>,
+    /// Positions in the order of `sorted`, so that a cell's candidates are read contiguously.
+    sorted_x: Vec<DVec2>,
     /// Per block of targets: their neighbours and the count of each target.
     blocks: Vec<(Vec<u32>, Vec<usize>)>,
 }
@@ -105,12 +107,15 @@ impl NeighbourList {
             self.sorted[fill[c]] = p as u32;
             fill[c] += 1;
         }
+        self.sorted_x.clear();
+        self.sorted_x.extend(self.sorted.iter().map(|&p| positions[p as usize]));
 
         let search = Search {
             grid: &grid,
             positions,
             cell_start: &self.cell_start,
             sorted: &self.sorted,
+            sorted_x: &self.sorted_x,
             radius2: radius * radius,
         };
         // Each block of targets searches once into its own buffer; the buffers are then joined in
@@ -244,6 +249,7 @@ struct Search<'a> {
     positions: &'a [DVec2],
     cell_start: &'a [usize],
     sorted: &'a [u32],
+    sorted_x: &'a [DVec2],
     radius2: Real,
 }
 
@@ -255,12 +261,12 @@ impl Search<'_> {
         for row in cy.saturating_sub(1)..=(cy + 1).min(self.grid.ny - 1) {
             for &col in &cols[..ncols] {
                 let c = row * self.grid.nx + col;
-                for &j in &self.sorted[self.cell_start[c]..self.cell_start[c + 1]] {
+                let cell = self.cell_start[c]..self.cell_start[c + 1];
+                for (&j, &x_j) in self.sorted[cell.clone()].iter().zip(&self.sorted_x[cell]) {
                     if j as usize == i {
                         continue;
                     }
-                    let x_ij = delta(self.grid.periodic, x_i, self.positions[j as usize]);
-                    if x_ij.length_squared() < self.radius2 {
+                    if delta(self.grid.periodic, x_i, x_j).length_squared() < self.radius2 {
                         f(j);
                     }
                 }
