@@ -91,14 +91,25 @@ impl FluidState {
         self.v.par_iter_mut().zip(accel).for_each(|(v, a)| *v += *a * dt);
     }
 
-    /// x += dt · v.
-    fn drift(&mut self, dt: Real, periodic: Option<PeriodicX>) {
-        self.x.par_iter_mut().zip(&self.v).for_each(|(x, v)| {
+    /// The opening half of a step, one pass: v += ½dt · a, then x += dt · v. Returns the largest
+    /// distance of a particle from where it was at the last neighbour rebuild (`built_at`; ∞ when
+    /// there was none), which decides the next rebuild.
+    fn kick_drift(
+        &mut self,
+        dt: Real,
+        accel: &[DVec2],
+        periodic: Option<PeriodicX>,
+        built_at: &[DVec2],
+    ) -> Real {
+        let moved = self.x.par_iter_mut().zip(&mut self.v).zip(accel).enumerate().map(|(i, ((x, v), a))| {
+            *v += *a * (0.5 * dt);
             *x += *v * dt;
             if let Some(p) = periodic {
                 *x = p.wrap_position(*x);
             }
+            built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length())
         });
+        moved.reduce(|| 0.0, Real::max)
     }
 
     /// ρ += dt · Dρ/Dt (S9) and τ over dt by the midpoint rule of S11 under the step's velocity
@@ -246,21 +257,6 @@ struct PairKernel {
     grad_w: DVec2,
 }
 
-impl Scratch {
-    /// Largest fluid displacement since the last rebuild.
-    fn max_displacement(&self, state: &FluidState, periodic: Option<PeriodicX>) -> Real {
-        if self.built_at.len() != state.len() {
-            return Real::INFINITY;
-        }
-        state
-            .x
-            .par_iter()
-            .zip(&self.built_at)
-            .map(|(&x, &x0)| delta(periodic, x, x0).length())
-            .reduce(|| 0.0, Real::max)
-    }
-}
-
 /// The solver: state, parameters and scratch memory.
 #[derive(Clone, Debug)]
 pub struct Solver {
@@ -349,10 +345,9 @@ impl Solver {
         let dt = self.params.dt;
         let Self { params, mass, state, scratch, timings, accel, min_pair, .. } = self;
         let t0 = Instant::now();
-        state.kick(0.5 * dt, accel);
-        state.drift(dt, params.periodic);
+        let moved = state.kick_drift(dt, accel, params.periodic, &scratch.built_at);
         timings.integrate += t0.elapsed();
-        let rebuild = scratch.max_displacement(state, params.periodic) >= 0.5 * params.skin;
+        let rebuild = moved >= 0.5 * params.skin;
         locate(params, *mass, state, scratch, timings, rebuild);
         kinematics(params, *mass, scratch, timings);
         let t0 = Instant::now();
