@@ -125,9 +125,14 @@ impl FluidState {
             *rho += t.drho * dt;
             *tau = midpoint(t.k, *tau);
         });
-        self.wall_tau.par_iter_mut().zip(wall).for_each(|(tau, t)| {
-            *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
-        });
+        // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
+        self.wall_tau
+            .par_iter_mut()
+            .zip(wall)
+            .filter(|(tau, t)| t.k != DMat2::ZERO || **tau != DMat2::ZERO)
+            .for_each(|(tau, t)| {
+                *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
+            });
     }
 }
 
@@ -640,6 +645,11 @@ fn stresses(params: &Params, s: &mut Scratch) {
     let (p, k, tau, rho) = (&s.p, &s.k, &s.tau, &s.rho);
     s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().for_each(|(i, (sigma_rho2, r))| {
         let sigma = DMat2::IDENTITY * -p[i] + (k[i] + k[i].transpose()) * eta_s + tau[i];
+        if sigma == DMat2::ZERO {
+            // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
+            (*sigma_rho2, *r) = (DMat2::ZERO, DMat2::ZERO);
+            return;
+        }
         *sigma_rho2 = sigma * (1.0 / (rho[i] * rho[i]));
         *r = art.tensor(sigma, p[i], rho[i]);
     });
