@@ -33,8 +33,11 @@ fn history(c: &Case, every: u64) -> (Vec<[Real; 5]>, Solver) {
 #[test]
 fn free_fall_and_contact_follow_the_exact_solution() {
     // Until a fluid particle comes within the wall's reach 3h, the drop falls freely:
-    // cy = 0.04 − t − 4.905t² within 0.5 %, v = −(1 + 9.81t) within 1 %, width within 1 % of its
-    // initial value. Contact (a fluid particle within r₀ of the plate) within 2 % of t = 0.026544 s.
+    // cy = 0.04 − t − 4.905t², v = −(1 + 9.81t) and the initial width, each within 1e-9 relative
+    // (the issue asks 0.5 %, 1 %, 1 %): with every velocity equal there is no internal force
+    // (Dρ/Dt = 0, ρ = ρ₀, σ = 0), and kick–drift–kick integrates a uniform acceleration exactly, so
+    // only round-off remains (measured ≤ 2.5e-10 in probes.csv, which prints 10 digits).
+    // Contact (a fluid particle within r₀ of the plate) within 2 % of t = 0.026544 s.
     // (The plate acts from 3h away, so the centroid has slowed by contact: 1.12 m/s at r₀ = 4e-4,
     // not the 1.2604 of a free fall to the plate.)
     let c = case("cases/drop_ptt.toml", &["discretisation.spacing=4e-4", "time.end=0.03"]);
@@ -45,16 +48,18 @@ fn free_fall_and_contact_follow_the_exact_solution() {
     let contact = loop {
         solver.advance().expect("stable");
         let t = solver.time;
-        let y_min = value(&solver, "y_min");
+        let row = drop_probes(&solver);
+        let get = |name| row.values.iter().find(|(k, _)| *k == name).map(|(_, v)| *v).expect("probe");
+        let y_min = get("y_min");
         if y_min <= r0 {
             break t;
         }
         if y_min > reach {
             free_steps += 1;
             let exact = 0.04 - t - 4.905 * t * t;
-            assert!((value(&solver, "cy") / exact - 1.0).abs() < 0.005, "cy at t = {t}");
-            assert!((value(&solver, "vy") / -(1.0 + 9.81 * t) - 1.0).abs() < 0.01, "vy at t = {t}");
-            assert!((value(&solver, "width") / w0 - 1.0).abs() < 0.01, "width at t = {t}");
+            assert!((get("cy") / exact - 1.0).abs() < 1e-9, "cy at t = {t}");
+            assert!((get("vy") / -(1.0 + 9.81 * t) - 1.0).abs() < 1e-9, "vy at t = {t}");
+            assert!((get("width") / w0 - 1.0).abs() < 1e-9, "width at t = {t}");
         }
     };
     assert!(free_steps > 3000, "free fall checked over {free_steps} steps only");
