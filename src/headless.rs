@@ -205,8 +205,7 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
     let mut max_err: Option<Real> = None;
     let u_scale = case.physics().velocity_scale;
     let track = |row: &ProbeRow, max_err: &mut Option<Real>| {
-        let get = |n| row.values.iter().find(|(k, _)| *k == n).map(|(_, v)| *v);
-        if let (Some(u), Some(r)) = (get("u_p2"), get("u_p2_ref")) {
+        if let (Some(u), Some(r)) = (row.get("u_p2"), row.get("u_p2_ref")) {
             let e = (u - r).abs() / u_scale;
             *max_err = Some(max_err.map_or(e, |m: Real| m.max(e)));
         }

@@ -13,7 +13,7 @@ fn case(file: &str, sets: &[&str]) -> Case {
 }
 
 fn value(s: &Solver, name: &str) -> Real {
-    drop_probes(s).values.iter().find(|(k, _)| *k == name).map(|(_, v)| *v).expect("probe")
+    drop_probes(s).get(name).expect("probe")
 }
 
 /// (t, width, min pair / r₀, x_min + x_max, cx) every `every` steps.
@@ -22,7 +22,7 @@ fn history(c: &Case, every: u64) -> (Vec<[Real; 5]>, Solver) {
     let solver = simulate(c, |s| {
         if s.step % every == 0 {
             let row = drop_probes(s);
-            let get = |name| row.values.iter().find(|(k, _)| *k == name).map(|(_, v)| *v).expect("probe");
+            let get = |name| row.get(name).expect("probe");
             h.push([s.time, get("width"), get("min_pair_r0"), get("x_min") + get("x_max"), get("cx")]);
         }
     })
@@ -49,7 +49,7 @@ fn free_fall_and_contact_follow_the_exact_solution() {
         solver.advance().expect("stable");
         let t = solver.time;
         let row = drop_probes(&solver);
-        let get = |name| row.values.iter().find(|(k, _)| *k == name).map(|(_, v)| *v).expect("probe");
+        let get = |name| row.get(name).expect("probe");
         let y_min = get("y_min");
         if y_min <= r0 {
             break t;

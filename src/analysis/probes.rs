@@ -122,6 +122,13 @@ pub struct ProbeRow {
     pub values: Vec<(&'static str, Real)>,
 }
 
+impl ProbeRow {
+    /// The value of the column `name`, if the row has it.
+    pub fn get(&self, name: &str) -> Option<Real> {
+        self.values.iter().find(|(k, _)| *k == name).map(|(_, v)| *v)
+    }
+}
+
 /// Channel probes at point 1 (y = L/4) and point 2 (centreline y = L/2).
 pub fn channel_probes(solver: &Solver, height: Real, reference: Option<&Reference>) -> ProbeRow {
     let mirrors = solver.mirrors();

@@ -54,15 +54,17 @@ impl Quintic {
         (self.norm * w, self.norm * self.inv_h * dw)
     }
 
-    /// ∇_i W_ij = dW/dr · x_ij / r, with x_ij = x_i − x_j and r = |x_ij| > 0.
+    /// ∇_i W_ij = dW/dr · x_ij / r, with x_ij = x_i − x_j and r = |x_ij| (zero at r = 0).
     pub fn grad(&self, x_ij: DVec2, r: Real) -> DVec2 {
-        Self::grad_from(x_ij, r, self.dw_dr(r))
+        x_ij * self.w_grad_factor(r).1
     }
 
-    /// ∇_i W_ij from a known dW/dr.
+    /// (W, (dW/dr)/r), the second 0 at r = 0: ∇_i W_ij = x_ij · (dW/dr)/r. Branch-free, so that a
+    /// loop over pairs of it packs the square roots and divisions.
     #[inline]
-    pub fn grad_from(x_ij: DVec2, r: Real, dw_dr: Real) -> DVec2 {
-        if r > 0.0 { x_ij * (dw_dr / r) } else { DVec2::ZERO }
+    pub fn w_grad_factor(&self, r: Real) -> (Real, Real) {
+        let (w, dw) = self.w_dw(r);
+        (w, if r > 0.0 { dw / r } else { 0.0 })
     }
 }
 

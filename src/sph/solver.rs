@@ -463,7 +463,7 @@ fn locate(
         s.mirror_of.extend(mirror_sources(&params.walls, &state.x, reach));
     }
     assemble_motion(params, state, s);
-    assemble_volume(params, mass, state, s);
+    assemble_density(params, mass, state, s);
     let t1 = Instant::now();
     if rebuild {
         s.neighbours.build(&s.x, s.n_fluid + s.n_wall, reach, params.periodic);
@@ -484,7 +484,8 @@ fn forces(
     accel: &mut Vec<DVec2>,
 ) {
     let t0 = Instant::now();
-    assemble_material(params, mass, state, s);
+    assemble_density(params, mass, state, s);
+    assemble_stress(params, state, s);
     wall_values(params, state, s);
     let t1 = Instant::now();
     stresses(params, s);
@@ -517,40 +518,31 @@ fn assemble_motion(params: &Params, state: &FluidState, s: &mut Scratch) {
     s.art.resize(n, DMat2::ZERO);
 }
 
-/// The volumes m/ρ of fluid, wall dummies (ρ₀) and mirrors (their source's ρ), which are all the
-/// kinematics pass needs of the material state.
-fn assemble_volume(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
-    s.volume.clear();
-    s.volume.extend(state.rho.iter().map(|rho| mass / rho));
+/// Lays out ρ and m/ρ of the fluid, the wall dummies (ρ₀) and the mirrors (their source's ρ): all
+/// the kinematics pass needs of the material state.
+fn assemble_density(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+    s.rho.clear();
+    s.rho.extend_from_slice(&state.rho);
     for wall in &params.walls {
-        s.volume.extend(std::iter::repeat_n(mass / params.eos.rho0, wall.particles.len()));
+        s.rho.extend(std::iter::repeat_n(params.eos.rho0, wall.particles.len()));
     }
-    s.volume.extend(s.mirror_of.iter().map(|&(i, _)| mass / state.rho[i]));
+    s.rho.extend(s.mirror_of.iter().map(|&(i, _)| state.rho[i]));
+    s.volume.resize(s.rho.len(), 0.0);
+    s.volume.par_iter_mut().zip(&s.rho).for_each(|(volume, &rho)| *volume = mass / rho);
 }
 
-/// Lays out ρ, p, m/ρ and τ of the fluid, the wall dummies (ρ₀; p and τ follow in [`wall_values`]) and the
-/// mirrors, which copy their source's.
-fn assemble_material(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+/// Lays out τ and p = p(ρ) after [`assemble_density`]: the fluid's, zero τ on the wall dummies (their
+/// p and τ follow in [`wall_values`]), the source's on the mirrors.
+fn assemble_stress(params: &Params, state: &FluidState, s: &mut Scratch) {
     let eos = params.eos;
-    s.rho.clear();
     s.tau.clear();
-    s.rho.extend_from_slice(&state.rho);
     s.tau.extend_from_slice(&state.tau);
     for wall in &params.walls {
-        s.rho.extend(std::iter::repeat_n(eos.rho0, wall.particles.len()));
         s.tau.extend(std::iter::repeat_n(DMat2::ZERO, wall.particles.len()));
     }
-    for &(i, _) in &s.mirror_of {
-        s.rho.push(state.rho[i]);
-        s.tau.push(state.tau[i]);
-    }
-    let n = s.rho.len();
-    s.p.resize(n, 0.0);
-    s.volume.resize(n, 0.0);
-    s.p.par_iter_mut().zip(&mut s.volume).zip(&s.rho).for_each(|((p, volume), &rho)| {
-        *p = eos.pressure(rho);
-        *volume = mass / rho;
-    });
+    s.tau.extend(s.mirror_of.iter().map(|&(i, _)| state.tau[i]));
+    s.p.resize(s.rho.len(), 0.0);
+    s.p.par_iter_mut().zip(&s.rho).for_each(|(p, &rho)| *p = eos.pressure(rho));
 }
 
 /// S13: wall dummies take p (and, with [`WallStress::Shepard`], τ) as Shepard averages over their
@@ -611,9 +603,7 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
             let (mut r, mut w, mut f) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
             for n in 0..LANES {
                 r[n] = (dx[n] * dx[n] + dy[n] * dy[n]).sqrt();
-                let dw;
-                (w[n], dw) = kernel.w_dw(r[n]);
-                f[n] = if r[n] > 0.0 { dw / r[n] } else { 0.0 };
+                (w[n], f[n]) = kernel.w_grad_factor(r[n]);
             }
             for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {
                 let j = j as usize;

@@ -126,21 +126,20 @@ pub struct Status {
 /// Probe sample of the current state.
 pub fn sample(case: &Case, solver: &Solver, reference: Option<&Reference>) -> Sample {
     let row = probes::probes(case, solver, reference);
-    let get = |n: &str| row.values.iter().find(|(k, _)| *k == n).map(|(_, v)| *v);
     match case.geometry() {
         Geometry::Drop(_) => Sample {
             t: solver.time,
-            width: get("width").unwrap_or_default(),
-            velocity: get("vy").unwrap_or_default(),
+            width: row.get("width").unwrap_or_default(),
+            velocity: row.get("vy").unwrap_or_default(),
             ..Sample::default()
         },
         Geometry::Channel(_) => Sample {
             t: solver.time,
             width: 0.0,
-            velocity: get("u_p2").unwrap_or_default(),
-            velocity_ref: get("u_p2_ref"),
-            tau_xy_p1: get("tau_xy_p1").unwrap_or_default(),
-            tau_xy_p2: get("tau_xy_p2").unwrap_or_default(),
+            velocity: row.get("u_p2").unwrap_or_default(),
+            velocity_ref: row.get("u_p2_ref"),
+            tau_xy_p1: row.get("tau_xy_p1").unwrap_or_default(),
+            tau_xy_p2: row.get("tau_xy_p2").unwrap_or_default(),
         },
     }
 }
