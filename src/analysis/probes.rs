@@ -193,7 +193,7 @@ pub fn drop_probes(solver: &Solver) -> ProbeRow {
 /// holding the lowest index). Particles shed from a drop's rim leave this set.
 pub fn largest_cluster(x: &[DVec2], radius: Real) -> Vec<bool> {
     let mut list = NeighbourList::default();
-    list.build(x, x.len(), radius, None);
+    list.build(x, x.len(), radius, None, 0..0);
     let mut root: Vec<usize> = (0..x.len()).collect();
     fn find(root: &mut [usize], mut i: usize) -> usize {
         while root[i] != i {

@@ -12,6 +12,7 @@
 use super::Real;
 use glam::DVec2;
 use rayon::prelude::*;
+use std::ops::Range;
 
 /// Periodicity in x: positions live in [x_min, x_min + length).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -79,33 +80,40 @@ impl NeighbourList {
         self.start.len().saturating_sub(1)
     }
 
-    /// Rebuilds the lists for `positions[..n_targets]` against all `positions` within `radius`.
-    /// Requires a periodic length of at least 2·radius (checked when the case is validated).
+    /// Rebuilds the lists for `positions[..n_targets]` against all `positions` within `radius`,
+    /// leaving out the pairs of two particles in `rigid` (wall dummies, which move with their wall:
+    /// such a pair adds nothing to any sum). Requires a periodic length of at least 2·radius
+    /// (checked when the case is validated).
     pub fn build(
         &mut self,
         positions: &[DVec2],
         n_targets: usize,
         radius: Real,
         periodic: Option<PeriodicX>,
+        rigid: Range<usize>,
     ) {
-        let grid = Grid::new(positions, radius, periodic);
-        // Counting sort of particles by cell, stable in particle index.
+        let grid = Grid::new(positions, &rigid, radius, periodic);
+        // Counting sort of the particles in the grid's window by cell, stable in particle index.
+        let cells = grid.nx * grid.ny;
         self.cell_of.clear();
-        self.cell_of.extend(positions.iter().map(|&x| grid.cell_index(x)));
+        self.cell_of.extend(positions.iter().map(|&x| grid.cell_index(x).unwrap_or(cells)));
         self.cell_start.clear();
-        self.cell_start.resize(grid.nx * grid.ny + 1, 0);
+        self.cell_start.resize(cells + 2, 0);
         for &c in &self.cell_of {
             self.cell_start[c + 1] += 1;
         }
-        for c in 0..grid.nx * grid.ny {
+        for c in 0..cells {
             self.cell_start[c + 1] += self.cell_start[c];
         }
+        self.cell_start.truncate(cells + 1);
         self.sorted.clear();
-        self.sorted.resize(positions.len(), 0);
+        self.sorted.resize(self.cell_start[cells], 0);
         let mut fill = self.cell_start.clone();
         for (p, &c) in self.cell_of.iter().enumerate() {
-            self.sorted[fill[c]] = p as u32;
-            fill[c] += 1;
+            if c < cells {
+                self.sorted[fill[c]] = p as u32;
+                fill[c] += 1;
+            }
         }
         self.sorted_x.clear();
         self.sorted_x.extend(self.sorted.iter().map(|&p| positions[p as usize]));
@@ -117,6 +125,7 @@ impl NeighbourList {
             sorted: &self.sorted,
             sorted_x: &self.sorted_x,
             radius2: radius * radius,
+            rigid,
         };
         // Each block of targets searches once into its own buffer; the buffers are then joined in
         // block order, so the result does not depend on the thread count.
@@ -172,52 +181,75 @@ pub fn par_fill_ranges<T: Send, U: Send>(
     });
 }
 
+/// The cells of side ≥ radius, in raster order, of the window of a grid anchored at the lowest
+/// position: the window covers the non-rigid particles and their reach, and leaves out the rest
+/// of a wall (the drop's plate is 25 times as wide as the drop). Cell boundaries do not depend on
+/// the window, so neither does the order of the lists.
 struct Grid {
     origin: DVec2,
     cell: DVec2,
+    /// Grid coordinates of the window's first cell.
+    first: (i64, i64),
     nx: usize,
     ny: usize,
     periodic: Option<PeriodicX>,
 }
 
 impl Grid {
-    fn new(positions: &[DVec2], radius: Real, periodic: Option<PeriodicX>) -> Self {
-        let (lo, hi) = positions
-            .iter()
-            .fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
-                (lo.min(x), hi.max(x))
-            });
+    fn new(positions: &[DVec2], rigid: &Range<usize>, radius: Real, periodic: Option<PeriodicX>) -> Self {
+        let bounds = |xs: &[DVec2]| {
+            xs.iter()
+                .fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
+                    (lo.min(x), hi.max(x))
+                })
+        };
+        let (lo, hi) = bounds(positions);
         let (lo, hi) = if positions.is_empty() { (DVec2::ZERO, DVec2::ONE) } else { (lo, hi) };
-        let ny = ((hi.y - lo.y) / radius).floor() as usize + 1;
-        match periodic {
-            Some(p) => {
-                // Cells tile the period exactly, each at least `radius` wide.
-                let nx = ((p.length / radius).floor() as usize).max(1);
-                Self {
-                    origin: DVec2::new(p.x_min, lo.y),
-                    cell: DVec2::new(p.length / nx as Real, radius),
-                    nx,
-                    ny,
-                    periodic,
-                }
-            }
-            None => {
-                let nx = ((hi.x - lo.x) / radius).floor() as usize + 1;
-                Self { origin: lo, cell: DVec2::splat(radius), nx, ny, periodic }
-            }
+        let (free_lo, free_hi) = {
+            let (a, b) = bounds(&positions[..rigid.start.min(positions.len())]);
+            let (c, d) = bounds(&positions[rigid.end.min(positions.len())..]);
+            let (free_lo, free_hi) = (a.min(c), b.max(d));
+            // Without free particles no pair is kept: any window will do.
+            if free_lo.x > free_hi.x { (lo, lo) } else { (free_lo, free_hi) }
+        };
+        let (free_lo, free_hi) = (free_lo - DVec2::splat(radius), free_hi + DVec2::splat(radius));
+        let mut grid = Self { origin: lo, cell: DVec2::splat(radius), first: (0, 0), nx: 1, ny: 1, periodic };
+        if let Some(p) = periodic {
+            // Cells tile the period exactly, each at least `radius` wide.
+            let nx = ((p.length / radius).floor() as usize).max(1);
+            grid.origin.x = p.x_min;
+            grid.cell.x = p.length / nx as Real;
+            grid.nx = nx;
         }
+        let last = grid.global(hi.min(free_hi));
+        let first = grid.global(free_lo);
+        grid.first = (if periodic.is_some() { 0 } else { first.0 }, first.1);
+        if periodic.is_none() {
+            grid.nx = (last.0 - first.0 + 1).max(1) as usize;
+        }
+        grid.ny = (last.1 - first.1 + 1).max(1) as usize;
+        grid
     }
 
-    fn coords(&self, x: DVec2) -> (usize, usize) {
-        let c = (x - self.origin) / self.cell;
-        let cx = (c.x.floor().max(0.0) as usize).min(self.nx - 1);
-        let cy = (c.y.floor().max(0.0) as usize).min(self.ny - 1);
-        (cx, cy)
+    /// Grid coordinates of the cell holding x (clamped to the grid: x ≥ origin, and within the
+    /// period).
+    fn global(&self, x: DVec2) -> (i64, i64) {
+        let c = ((x - self.origin) / self.cell).floor().max(DVec2::ZERO);
+        let cx = c.x as i64;
+        let cx = if self.periodic.is_some() { cx.min(self.nx as i64 - 1) } else { cx };
+        (cx, c.y as i64)
     }
 
-    fn cell_index(&self, x: DVec2) -> usize {
-        let (cx, cy) = self.coords(x);
-        cy * self.nx + cx
+    /// Window coordinates of the cell holding x, if it is in the window.
+    fn coords(&self, x: DVec2) -> Option<(usize, usize)> {
+        let (gx, gy) = self.global(x);
+        let (cx, cy) = (gx - self.first.0, gy - self.first.1);
+        let inside = (0..self.nx as i64).contains(&cx) && (0..self.ny as i64).contains(&cy);
+        inside.then_some((cx as usize, cy as usize))
+    }
+
+    fn cell_index(&self, x: DVec2) -> Option<usize> {
+        self.coords(x).map(|(cx, cy)| cy * self.nx + cx)
     }
 
     /// The distinct neighbouring column indices of column cx, in ascending order.
@@ -251,19 +283,22 @@ struct Search<'a> {
     sorted: &'a [u32],
     sorted_x: &'a [DVec2],
     radius2: Real,
+    rigid: Range<usize>,
 }
 
 impl Search<'_> {
     fn visit(&self, i: usize, mut f: impl FnMut(u32)) {
         let x_i = self.positions[i];
-        let (cx, cy) = self.grid.coords(x_i);
+        // Outside the window a particle has no free particle within the radius.
+        let Some((cx, cy)) = self.grid.coords(x_i) else { return };
+        let skip = if self.rigid.contains(&i) { self.rigid.clone() } else { i..i + 1 };
         let (cols, ncols) = self.grid.columns(cx);
         for row in cy.saturating_sub(1)..=(cy + 1).min(self.grid.ny - 1) {
             for &col in &cols[..ncols] {
                 let c = row * self.grid.nx + col;
                 let cell = self.cell_start[c]..self.cell_start[c + 1];
                 for (&j, &x_j) in self.sorted[cell.clone()].iter().zip(&self.sorted_x[cell]) {
-                    if j as usize == i {
+                    if skip.contains(&(j as usize)) {
                         continue;
                     }
                     if delta(self.grid.periodic, x_i, x_j).length_squared() < self.radius2 {
@@ -293,28 +328,55 @@ mod tests {
         n_targets: usize,
         radius: Real,
         periodic: Option<PeriodicX>,
+        rigid: Range<usize>,
     ) -> Vec<Vec<u32>> {
         (0..n_targets)
             .map(|i| {
                 (0..positions.len() as u32)
                     .filter(|&j| {
-                        j as usize != i
-                            && delta(periodic, positions[i], positions[j as usize]).length() < radius
+                        let j = j as usize;
+                        j != i
+                            && !(rigid.contains(&i) && rigid.contains(&j))
+                            && delta(periodic, positions[i], positions[j]).length() < radius
                     })
                     .collect()
             })
             .collect()
     }
 
-    fn check(positions: &[DVec2], n_targets: usize, radius: Real, periodic: Option<PeriodicX>) {
+    fn check_rigid(
+        positions: &[DVec2],
+        n_targets: usize,
+        radius: Real,
+        periodic: Option<PeriodicX>,
+        rigid: Range<usize>,
+    ) {
         let mut list = NeighbourList::default();
-        list.build(positions, n_targets, radius, periodic);
-        let expected = brute_force(positions, n_targets, radius, periodic);
+        list.build(positions, n_targets, radius, periodic, rigid.clone());
+        let expected = brute_force(positions, n_targets, radius, periodic, rigid);
         for (i, want) in expected.iter().enumerate() {
             let mut got = list.of(i).to_vec();
             got.sort_unstable();
             assert_eq!(&got, want, "neighbours of {i}");
         }
+    }
+
+    fn check(positions: &[DVec2], n_targets: usize, radius: Real, periodic: Option<PeriodicX>) {
+        check_rigid(positions, n_targets, radius, periodic, 0..0);
+    }
+
+    #[test]
+    fn rigid_pairs_are_left_out_and_far_wall_is_outside_the_window() {
+        // A cloud above a long row of wall particles: only the row's part within reach of the
+        // cloud pairs, and never with itself; with and without periodicity.
+        let mut seed = 3;
+        let mut positions: Vec<DVec2> =
+            (0..300).map(|_| DVec2::new(0.3 * uniform(&mut seed), 0.02 + 0.2 * uniform(&mut seed))).collect();
+        positions.extend((0..400).map(|k| DVec2::new(-1.0 + 0.005 * k as Real, 0.0)));
+        let rigid = 300..700;
+        check_rigid(&positions, 700, 0.07, None, rigid.clone());
+        let periodic = Some(PeriodicX { x_min: -1.0, length: 2.0 });
+        check_rigid(&positions, 700, 0.07, periodic, rigid);
     }
 
     #[test]
@@ -352,7 +414,7 @@ mod tests {
         ];
         check(&positions, positions.len(), radius, periodic);
         let mut list = NeighbourList::default();
-        list.build(&positions, 1, radius, periodic);
+        list.build(&positions, 1, radius, periodic, 0..0);
         let mut js = list.of(0).to_vec();
         js.sort_unstable();
         assert_eq!(js, vec![1, 3, 4]);

@@ -466,7 +466,8 @@ fn locate(
     assemble_density(params, mass, state, s);
     let t1 = Instant::now();
     if rebuild {
-        s.neighbours.build(&s.x, s.n_fluid + s.n_wall, reach, params.periodic);
+        let walls = s.n_fluid..s.n_fluid + s.n_wall;
+        s.neighbours.build(&s.x, walls.end, reach, params.periodic, walls);
         s.built_at.clone_from(&state.x);
     }
     let t2 = Instant::now();
