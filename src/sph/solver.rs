@@ -18,6 +18,7 @@ use super::neighbours::{NeighbourList, PeriodicX, delta, par_fill_ranges};
 use super::walls::Wall;
 use super::{Real, max_abs};
 use glam::{DMat2, DVec2};
+use multiversion::multiversion;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -586,40 +587,12 @@ const LANES: usize = 8;
 /// Mirrors take the reflected gradient of their source, k_m = −k_i R.
 fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
     let t0 = Instant::now();
-    let (kernel, periodic, nf) = (params.kernel, params.periodic, s.n_fluid);
     let (neighbours, x, v, volume) = (&s.neighbours, &s.x, &s.v, &s.volume);
+    let pairs = Pairs { params, mass, n_fluid: s.n_fluid, neighbours, x, v, volume };
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     s.sums.resize(neighbours.n_targets(), PairSums::default());
     par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
-        let (mut k, mut d_rho, mut r_min) = (DMat2::ZERO, 0.0, Real::INFINITY);
-        // The kernel values of a block of pairs are computed lane by lane over fixed-size arrays,
-        // which the compiler turns into packed square roots and divisions; the sums then run in
-        // pair order as before.
-        for (block, js) in out.chunks_mut(LANES).zip(neighbours.of(i).chunks(LANES)) {
-            let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
-            for (n, &j) in js.iter().enumerate() {
-                let d = delta(periodic, x[i], x[j as usize]);
-                (dx[n], dy[n]) = (d.x, d.y);
-            }
-            let (mut r, mut w, mut f) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-            for n in 0..LANES {
-                r[n] = (dx[n] * dx[n] + dy[n] * dy[n]).sqrt();
-                (w[n], f[n]) = kernel.w_grad_factor(r[n]);
-            }
-            for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {
-                let j = j as usize;
-                let g = DVec2::new(dx[n] * f[n], dy[n] * f[n]);
-                *pair = PairKernel { w: w[n], grad_w: g };
-                let v_ji = v[j] - v[i];
-                let dv = v_ji * volume[j];
-                k += DMat2::from_cols(dv * g.x, dv * g.y);
-                d_rho -= mass * v_ji.dot(g);
-                if j < nf {
-                    r_min = r_min.min(r[n]);
-                }
-            }
-        }
-        *sums = PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY } };
+        *sums = kinematics_of(i, &pairs, out);
     });
     let n_targets = s.sums.len();
     s.k[..n_targets].par_iter_mut().zip(&s.sums).for_each(|(k, t)| *k = t.k);
@@ -627,6 +600,55 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
         s.k[n_targets + m] = Wall::mirror_gradient(s.k[i]);
     }
     timings.kinematics += t0.elapsed();
+}
+
+/// What the kinematics pass reads.
+struct Pairs<'a> {
+    params: &'a Params,
+    mass: Real,
+    n_fluid: usize,
+    neighbours: &'a NeighbourList,
+    x: &'a [DVec2],
+    v: &'a [DVec2],
+    volume: &'a [Real],
+}
+
+/// The kinematics pass for target i, its kernel values into `out`. Compiled also for AVX2 (chosen
+/// at run time), which packs four lanes where baseline x86-64 packs two; there is no fused
+/// multiply-add without `mul_add`, so both versions give the same numbers.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn kinematics_of(i: usize, pairs: &Pairs, out: &mut [PairKernel]) -> PairSums {
+    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, volume } = *pairs;
+    let (kernel, periodic) = (params.kernel, params.periodic);
+    let (mut k, mut d_rho, mut r_min) = (DMat2::ZERO, 0.0, Real::INFINITY);
+    // The kernel values of a block of pairs are computed lane by lane over fixed-size arrays,
+    // which the compiler turns into packed square roots and divisions; the sums then run in pair
+    // order.
+    for (block, js) in out.chunks_mut(LANES).zip(neighbours.of(i).chunks(LANES)) {
+        let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+        for (n, &j) in js.iter().enumerate() {
+            let d = delta(periodic, x[i], x[j as usize]);
+            (dx[n], dy[n]) = (d.x, d.y);
+        }
+        let (mut r, mut w, mut f) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for n in 0..LANES {
+            r[n] = (dx[n] * dx[n] + dy[n] * dy[n]).sqrt();
+            (w[n], f[n]) = kernel.w_grad_factor(r[n]);
+        }
+        for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {
+            let j = j as usize;
+            let g = DVec2::new(dx[n] * f[n], dy[n] * f[n]);
+            *pair = PairKernel { w: w[n], grad_w: g };
+            let v_ji = v[j] - v[i];
+            let dv = v_ji * volume[j];
+            k += DMat2::from_cols(dv * g.x, dv * g.y);
+            d_rho -= mass * v_ji.dot(g);
+            if j < nf {
+                r_min = r_min.min(r[n]);
+            }
+        }
+    }
+    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY } }
 }
 
 /// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle.
@@ -648,21 +670,27 @@ fn stresses(params: &Params, s: &mut Scratch) {
 
 /// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij + F, into `accel`.
 fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
-    let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
-    let inv_w_r0 = 1.0 / params.kernel.w(params.spacing);
-    let with_art = params.artificial_stress.is_active();
+    let art_scale = params.artificial_stress.is_active().then(|| 1.0 / params.kernel.w(params.spacing));
     accel.resize(s.n_fluid, DVec2::ZERO);
     accel.par_iter_mut().enumerate().for_each(|(i, a)| {
-        let base = neighbours.start[i];
-        let mut acc = DVec2::ZERO;
-        for (n, &j) in neighbours.of(i).iter().enumerate() {
-            let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
-            let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
-            if with_art {
-                m_ij += (art[i] + art[j]) * artificial_stress::pair_factor(w, inv_w_r0);
-            }
-            acc += m_ij * g;
-        }
-        *a = acc * mass + params.body_force;
+        *a = momentum_of(i, s, art_scale) * mass + params.body_force;
     });
+}
+
+/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij of S10 for target i; also compiled
+/// for AVX2, as [`kinematics_of`]. `art_scale` is 1/W(r₀) where there is artificial stress.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn momentum_of(i: usize, s: &Scratch, art_scale: Option<Real>) -> DVec2 {
+    let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
+    let base = neighbours.start[i];
+    let mut acc = DVec2::ZERO;
+    for (n, &j) in neighbours.of(i).iter().enumerate() {
+        let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
+        let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
+        if let Some(inv_w_r0) = art_scale {
+            m_ij += (art[i] + art[j]) * artificial_stress::pair_factor(w, inv_w_r0);
+        }
+        acc += m_ij * g;
+    }
+    acc
 }
