@@ -135,7 +135,7 @@ impl NeighbourList {
             counts.clear();
             for i in b * BLOCK..((b + 1) * BLOCK).min(n_targets) {
                 let before = pairs.len();
-                search.visit(i, |j| pairs.push(j));
+                search.visit(i, pairs);
                 counts.push(pairs.len() - before);
             }
         });
@@ -252,27 +252,22 @@ impl Grid {
         self.coords(x).map(|(cx, cy)| cy * self.nx + cx)
     }
 
-    /// The distinct neighbouring column indices of column cx, in ascending order.
-    fn columns(&self, cx: usize) -> ([usize; 3], usize) {
-        let mut cols = [0; 3];
-        let mut n = 0;
-        let mut push = |c: usize| {
-            if !cols[..n].contains(&c) {
-                cols[n] = c;
-                n += 1;
-            }
-        };
-        if self.periodic.is_some() {
-            for d in [self.nx - 1, 0, 1] {
-                push((cx + d) % self.nx);
-            }
-            cols[..n].sort_unstable();
-        } else {
-            for c in cx.saturating_sub(1)..=(cx + 1).min(self.nx - 1) {
-                push(c);
-            }
+    /// The columns next to and at column cx as runs of consecutive columns (first, last), in
+    /// ascending order: one run, or two where the three columns wrap across the period.
+    fn column_runs(&self, cx: usize) -> ([(usize, usize); 2], usize) {
+        let mut runs = [(0, 0); 2];
+        if self.periodic.is_none() || self.nx < 3 {
+            runs[0] = (cx.saturating_sub(1), (cx + 1).min(self.nx - 1));
+            return (runs, 1);
         }
-        (cols, n)
+        if cx == 0 {
+            runs = [(0, 1), (self.nx - 1, self.nx - 1)];
+        } else if cx == self.nx - 1 {
+            runs = [(0, 0), (cx - 1, cx)];
+        } else {
+            return ([(cx - 1, cx + 1), (0, 0)], 1);
+        }
+        (runs, 2)
     }
 }
 
@@ -287,24 +282,29 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    fn visit(&self, i: usize, mut f: impl FnMut(u32)) {
+    /// Appends the neighbours of i to `out`.
+    fn visit(&self, i: usize, out: &mut Vec<u32>) {
         let x_i = self.positions[i];
         // Outside the window a particle has no free particle within the radius.
         let Some((cx, cy)) = self.grid.coords(x_i) else { return };
         let skip = if self.rigid.contains(&i) { self.rigid.clone() } else { i..i + 1 };
-        let (cols, ncols) = self.grid.columns(cx);
+        let (runs, nruns) = self.grid.column_runs(cx);
         for row in cy.saturating_sub(1)..=(cy + 1).min(self.grid.ny - 1) {
-            for &col in &cols[..ncols] {
-                let c = row * self.grid.nx + col;
-                let cell = self.cell_start[c]..self.cell_start[c + 1];
-                for (&j, &x_j) in self.sorted[cell.clone()].iter().zip(&self.sorted_x[cell]) {
-                    if skip.contains(&(j as usize)) {
-                        continue;
-                    }
-                    if delta(self.grid.periodic, x_i, x_j).length_squared() < self.radius2 {
-                        f(j);
-                    }
+            for &(first, last) in &runs[..nruns] {
+                // The cells of a run are contiguous in the sorted order.
+                let row_start = row * self.grid.nx;
+                let cells = self.cell_start[row_start + first]..self.cell_start[row_start + last + 1];
+                // Every candidate is written and the count advanced only for a neighbour: the
+                // test is about even odds, which a branch would mispredict.
+                let mut len = out.len();
+                out.resize(len + cells.len(), 0);
+                for (&j, &x_j) in self.sorted[cells.clone()].iter().zip(&self.sorted_x[cells]) {
+                    out[len] = j;
+                    let kept = (j as usize).wrapping_sub(skip.start) >= skip.len();
+                    let near = delta(self.grid.periodic, x_i, x_j).length_squared() < self.radius2;
+                    len += (kept & near) as usize;
                 }
+                out.truncate(len);
             }
         }
     }
