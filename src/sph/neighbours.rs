@@ -96,7 +96,7 @@ impl NeighbourList {
         // Counting sort of the particles in the grid's window by cell, stable in particle index.
         let cells = grid.nx * grid.ny;
         self.cell_of.clear();
-        self.cell_of.extend(positions.iter().map(|&x| grid.cell_index(x).unwrap_or(cells)));
+        self.cell_of.par_extend(positions.par_iter().map(|&x| grid.cell_index(x).unwrap_or(cells)));
         self.cell_start.clear();
         self.cell_start.resize(cells + 2, 0);
         for &c in &self.cell_of {
@@ -116,7 +116,7 @@ impl NeighbourList {
             }
         }
         self.sorted_x.clear();
-        self.sorted_x.extend(self.sorted.iter().map(|&p| positions[p as usize]));
+        self.sorted_x.par_extend(self.sorted.par_iter().map(|&p| positions[p as usize]));
 
         let search = Search {
             grid: &grid,
@@ -130,7 +130,7 @@ impl NeighbourList {
         // Each block of targets searches once into its own buffer; the buffers are then joined in
         // block order, so the result does not depend on the thread count.
         self.blocks.resize_with(n_targets.div_ceil(BLOCK), Default::default);
-        self.blocks.par_iter_mut().enumerate().for_each(|(b, (pairs, counts))| {
+        self.blocks.par_iter_mut().with_max_len(1).enumerate().for_each(|(b, (pairs, counts))| {
             pairs.clear();
             counts.clear();
             for i in b * BLOCK..((b + 1) * BLOCK).min(n_targets) {
@@ -139,15 +139,26 @@ impl NeighbourList {
                 counts.push(pairs.len() - before);
             }
         });
-        self.start.clear();
-        self.start.push(0);
-        self.pairs.clear();
-        for (pairs, counts) in &self.blocks {
-            for c in counts {
-                self.start.push(self.start[self.start.len() - 1] + c);
-            }
-            self.pairs.extend_from_slice(pairs);
+        // Join: each block copies its pairs and its targets' starts into place.
+        let total = self.blocks.iter().map(|(pairs, _)| pairs.len()).sum();
+        self.start.resize(n_targets + 1, 0);
+        self.pairs.resize(total, 0);
+        self.start[0] = 0;
+        let (mut start, mut pairs, mut offset) = (&mut self.start[1..], &mut self.pairs[..], 0);
+        let mut jobs = Vec::with_capacity(self.blocks.len());
+        for block in &self.blocks {
+            let (block_start, rest_start) = start.split_at_mut(block.1.len());
+            let (block_pairs, rest_pairs) = pairs.split_at_mut(block.0.len());
+            jobs.push((block, block_start, block_pairs, offset));
+            (start, pairs, offset) = (rest_start, rest_pairs, offset + block.0.len());
         }
+        jobs.into_par_iter().for_each(|((from, counts), start, pairs, mut offset)| {
+            pairs.copy_from_slice(from);
+            for (s, c) in start.iter_mut().zip(counts) {
+                offset += c;
+                *s = offset;
+            }
+        });
     }
 }
 
@@ -173,7 +184,7 @@ pub fn par_fill_ranges<T: Send, U: Send>(
         rest = tail;
         rest_targets = targets_tail;
     }
-    chunks.into_par_iter().for_each(|(c0, c1, chunk, targets)| {
+    chunks.into_par_iter().with_max_len(1).for_each(|(c0, c1, chunk, targets)| {
         let base = start[c0];
         for (i, value) in (c0..c1).zip(targets) {
             f(i, &mut chunk[start[i] - base..start[i + 1] - base], value);
@@ -198,10 +209,10 @@ struct Grid {
 impl Grid {
     fn new(positions: &[DVec2], rigid: &Range<usize>, radius: Real, periodic: Option<PeriodicX>) -> Self {
         let bounds = |xs: &[DVec2]| {
-            xs.iter()
-                .fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
-                    (lo.min(x), hi.max(x))
-                })
+            let empty = || (DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY));
+            xs.par_iter()
+                .fold(empty, |(lo, hi), &x| (lo.min(x), hi.max(x)))
+                .reduce(empty, |(lo, hi), (a, b)| (lo.min(a), hi.max(b)))
         };
         let (lo, hi) = bounds(positions);
         let (lo, hi) = if positions.is_empty() { (DVec2::ZERO, DVec2::ONE) } else { (lo, hi) };

@@ -22,6 +22,10 @@ use multiversion::multiversion;
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
+/// Longest run of particles one parallel task takes: short enough that the other thread can share
+/// the loop while one of them is still waking (rayon's default leaves are half a loop).
+const LEAF: usize = 256;
+
 /// Everything the step needs that does not change while it runs.
 #[derive(Clone, Debug)]
 pub struct Params {
@@ -89,7 +93,7 @@ impl FluidState {
 
     /// v += dt · a.
     fn kick(&mut self, dt: Real, accel: &[DVec2]) {
-        self.v.par_iter_mut().zip(accel).for_each(|(v, a)| *v += *a * dt);
+        self.v.par_iter_mut().zip(accel).with_max_len(LEAF).for_each(|(v, a)| *v += *a * dt);
     }
 
     /// The opening half of a step, one pass: v += ½dt · a, then x += dt · v. Returns the largest
@@ -102,14 +106,16 @@ impl FluidState {
         periodic: Option<PeriodicX>,
         built_at: &[DVec2],
     ) -> Real {
-        let moved = self.x.par_iter_mut().zip(&mut self.v).zip(accel).enumerate().map(|(i, ((x, v), a))| {
-            *v += *a * (0.5 * dt);
-            *x += *v * dt;
-            if let Some(p) = periodic {
-                *x = p.wrap_position(*x);
-            }
-            built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length())
-        });
+        let moved = self.x.par_iter_mut().zip(&mut self.v).zip(accel).enumerate().with_max_len(LEAF).map(
+            |(i, ((x, v), a))| {
+                *v += *a * (0.5 * dt);
+                *x += *v * dt;
+                if let Some(p) = periodic {
+                    *x = p.wrap_position(*x);
+                }
+                built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length())
+            },
+        );
         moved.reduce(|| 0.0, Real::max)
     }
 
@@ -122,10 +128,12 @@ impl FluidState {
             tau + rheology.stress_rate(k, half) * dt
         };
         let (fluid, wall) = sums.split_at(self.x.len());
-        self.rho.par_iter_mut().zip(&mut self.tau).zip(fluid).for_each(|((rho, tau), t)| {
-            *rho += t.drho * dt;
-            *tau = midpoint(t.k, *tau);
-        });
+        self.rho.par_iter_mut().zip(&mut self.tau).zip(fluid).with_max_len(LEAF).for_each(
+            |((rho, tau), t)| {
+                *rho += t.drho * dt;
+                *tau = midpoint(t.k, *tau);
+            },
+        );
         // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
         self.wall_tau
             .par_iter_mut()
@@ -428,8 +436,8 @@ fn mirror_sources<'a>(
     walls: &'a [Wall],
     x: &'a [DVec2],
     reach: Real,
-) -> impl Iterator<Item = (usize, usize)> + 'a {
-    x.iter().enumerate().flat_map(move |(i, &x_i)| {
+) -> impl ParallelIterator<Item = (usize, usize)> + 'a {
+    x.par_iter().enumerate().flat_map_iter(move |(i, &x_i)| {
         walls
             .iter()
             .enumerate()
@@ -461,7 +469,7 @@ fn locate(
     let reach = params.kernel.radius() + params.skin;
     if rebuild {
         s.mirror_of.clear();
-        s.mirror_of.extend(mirror_sources(&params.walls, &state.x, reach));
+        s.mirror_of.par_extend(mirror_sources(&params.walls, &state.x, reach));
     }
     assemble_motion(params, state, s);
     assemble_density(params, mass, state, s);
@@ -496,25 +504,61 @@ fn forces(
     timings.forces += t1.elapsed();
 }
 
+/// Where particle n of the all-particle arrays comes from: the fluid first, then the dummies of
+/// each wall, then the mirrors of the current set.
+#[derive(Clone, Copy)]
+enum Origin<'a> {
+    Fluid(usize),
+    /// Dummy k of a wall.
+    Wall(&'a Wall, usize),
+    /// The mirror of fluid particle i in a wall.
+    Mirror(usize, &'a Wall),
+}
+
+#[derive(Clone, Copy)]
+struct Layout<'a> {
+    n_fluid: usize,
+    walls: &'a [Wall],
+    mirror_of: &'a [(usize, usize)],
+}
+
+impl<'a> Layout<'a> {
+    fn origin(&self, n: usize) -> Origin<'a> {
+        if n < self.n_fluid {
+            return Origin::Fluid(n);
+        }
+        let mut k = n - self.n_fluid;
+        for wall in self.walls {
+            if k < wall.particles.len() {
+                return Origin::Wall(wall, k);
+            }
+            k -= wall.particles.len();
+        }
+        let (i, w) = self.mirror_of[k];
+        Origin::Mirror(i, &self.walls[w])
+    }
+
+    fn len(&self) -> usize {
+        self.n_fluid + self.walls.iter().map(|w| w.particles.len()).sum::<usize>() + self.mirror_of.len()
+    }
+}
+
 /// Lays out the positions and velocities of fluid, wall dummies and the current mirror set in the
 /// scratch arrays. Mirrors (§3.1) sit at the mirrored position with v_m = 2v_o − v_i.
 fn assemble_motion(params: &Params, state: &FluidState, s: &mut Scratch) {
     s.n_fluid = state.len();
     s.n_wall = params.walls.iter().map(|w| w.particles.len()).sum();
-    s.x.clear();
-    s.v.clear();
-    s.x.extend_from_slice(&state.x);
-    s.v.extend_from_slice(&state.v);
-    for wall in &params.walls {
-        s.x.extend_from_slice(&wall.particles);
-        s.v.extend(std::iter::repeat_n(wall.velocity, wall.particles.len()));
-    }
-    for &(i, w) in &s.mirror_of {
-        let wall = &params.walls[w];
-        s.x.push(wall.reflect(state.x[i]));
-        s.v.push(wall.mirror_velocity(state.v[i]));
-    }
-    let n = s.x.len();
+    let layout = Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of };
+    let n = layout.len();
+    s.x.resize(n, DVec2::ZERO);
+    s.v.resize(n, DVec2::ZERO);
+    s.x.par_iter_mut().zip(&mut s.v).enumerate().with_max_len(LEAF).for_each(|(n, (x, v))| {
+        (*x, *v) = match layout.origin(n) {
+            Origin::Fluid(i) => (state.x[i], state.v[i]),
+            Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
+            Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
+        };
+    });
     s.k.resize(n, DMat2::ZERO);
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
@@ -523,28 +567,33 @@ fn assemble_motion(params: &Params, state: &FluidState, s: &mut Scratch) {
 /// Lays out ρ and m/ρ of the fluid, the wall dummies (ρ₀) and the mirrors (their source's ρ): all
 /// the kinematics pass needs of the material state.
 fn assemble_density(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
-    s.rho.clear();
-    s.rho.extend_from_slice(&state.rho);
-    for wall in &params.walls {
-        s.rho.extend(std::iter::repeat_n(params.eos.rho0, wall.particles.len()));
-    }
-    s.rho.extend(s.mirror_of.iter().map(|&(i, _)| state.rho[i]));
-    s.volume.resize(s.rho.len(), 0.0);
-    s.volume.par_iter_mut().zip(&s.rho).for_each(|(volume, &rho)| *volume = mass / rho);
+    let layout = Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of };
+    s.rho.resize(s.x.len(), 0.0);
+    s.volume.resize(s.x.len(), 0.0);
+    s.rho.par_iter_mut().zip(&mut s.volume).enumerate().with_max_len(LEAF).for_each(|(n, (rho, volume))| {
+        *rho = match layout.origin(n) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => state.rho[i],
+            Origin::Wall(..) => params.eos.rho0,
+        };
+        *volume = mass / *rho;
+    });
 }
 
 /// Lays out τ and p = p(ρ) after [`assemble_density`]: the fluid's, zero τ on the wall dummies (their
 /// p and τ follow in [`wall_values`]), the source's on the mirrors.
 fn assemble_stress(params: &Params, state: &FluidState, s: &mut Scratch) {
-    let eos = params.eos;
-    s.tau.clear();
-    s.tau.extend_from_slice(&state.tau);
-    for wall in &params.walls {
-        s.tau.extend(std::iter::repeat_n(DMat2::ZERO, wall.particles.len()));
-    }
-    s.tau.extend(s.mirror_of.iter().map(|&(i, _)| state.tau[i]));
-    s.p.resize(s.rho.len(), 0.0);
-    s.p.par_iter_mut().zip(&s.rho).for_each(|(p, &rho)| *p = eos.pressure(rho));
+    let layout = Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of };
+    s.tau.resize(s.x.len(), DMat2::ZERO);
+    s.p.resize(s.x.len(), 0.0);
+    s.tau.par_iter_mut().zip(&mut s.p).zip(&s.rho).enumerate().with_max_len(LEAF).for_each(
+        |(n, ((tau, p), &rho))| {
+            *tau = match layout.origin(n) {
+                Origin::Fluid(i) | Origin::Mirror(i, _) => state.tau[i],
+                Origin::Wall(..) => DMat2::ZERO,
+            };
+            *p = params.eos.pressure(rho);
+        },
+    );
 }
 
 /// S13: wall dummies take p (and, with [`WallStress::Shepard`], τ) as Shepard averages over their
@@ -555,27 +604,29 @@ fn wall_values(params: &Params, state: &FluidState, s: &mut Scratch) {
     let (p_fluid, p_wall) = s.p.split_at_mut(nf);
     let (tau_fluid, tau_wall) = s.tau.split_at_mut(nf);
     let (neighbours, kern, volume) = (&s.neighbours, &s.kern, &s.volume);
-    p_wall[..nw].par_iter_mut().zip(&mut tau_wall[..nw]).enumerate().for_each(|(w, (p_w, tau_w))| {
-        let i = nf + w;
-        let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
-        let base = neighbours.start[i];
-        for (k, &j) in neighbours.of(i).iter().enumerate() {
-            let j = j as usize;
-            if j < nf {
-                let vw = volume[j] * kern[base + k].w;
-                den += vw;
-                p += vw * p_fluid[j];
-                tau += tau_fluid[j] * vw;
+    p_wall[..nw].par_iter_mut().zip(&mut tau_wall[..nw]).enumerate().with_max_len(LEAF).for_each(
+        |(w, (p_w, tau_w))| {
+            let i = nf + w;
+            let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
+            let base = neighbours.start[i];
+            for (k, &j) in neighbours.of(i).iter().enumerate() {
+                let j = j as usize;
+                if j < nf {
+                    let vw = volume[j] * kern[base + k].w;
+                    den += vw;
+                    p += vw * p_fluid[j];
+                    tau += tau_fluid[j] * vw;
+                }
             }
-        }
-        let tau = match params.wall_stress {
-            WallStress::Constitutive => state.wall_tau[w],
-            WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
-            WallStress::Shepard => DMat2::ZERO,
-        };
-        *p_w = if den > 0.0 { p / den } else { params.eos.p_b };
-        *tau_w = Wall::without_normal_stress(tau);
-    });
+            let tau = match params.wall_stress {
+                WallStress::Constitutive => state.wall_tau[w],
+                WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
+                WallStress::Shepard => DMat2::ZERO,
+            };
+            *p_w = if den > 0.0 { p / den } else { params.eos.p_b };
+            *tau_w = Wall::without_normal_stress(tau);
+        },
+    );
 }
 
 /// Pairs per block of the kinematics pass.
@@ -594,11 +645,14 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
     par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
         *sums = kinematics_of(i, &pairs, out);
     });
-    let n_targets = s.sums.len();
-    s.k[..n_targets].par_iter_mut().zip(&s.sums).for_each(|(k, t)| *k = t.k);
-    for (m, &(i, _)) in s.mirror_of.iter().enumerate() {
-        s.k[n_targets + m] = Wall::mirror_gradient(s.k[i]);
-    }
+    let (layout, sums) =
+        (Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of }, &s.sums);
+    s.k.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(n, k)| {
+        *k = match layout.origin(n) {
+            Origin::Mirror(i, _) => Wall::mirror_gradient(sums[i].k),
+            _ => sums[n].k,
+        };
+    });
     timings.kinematics += t0.elapsed();
 }
 
@@ -656,23 +710,25 @@ fn stresses(params: &Params, s: &mut Scratch) {
     let eta_s = params.rheology.eta_s;
     let art = params.artificial_stress;
     let (p, k, tau, rho) = (&s.p, &s.k, &s.tau, &s.rho);
-    s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().for_each(|(i, (sigma_rho2, r))| {
-        let sigma = DMat2::IDENTITY * -p[i] + (k[i] + k[i].transpose()) * eta_s + tau[i];
-        if sigma == DMat2::ZERO {
-            // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
-            (*sigma_rho2, *r) = (DMat2::ZERO, DMat2::ZERO);
-            return;
-        }
-        *sigma_rho2 = sigma * (1.0 / (rho[i] * rho[i]));
-        *r = art.tensor(sigma, p[i], rho[i]);
-    });
+    s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().with_max_len(LEAF).for_each(
+        |(i, (sigma_rho2, r))| {
+            let sigma = DMat2::IDENTITY * -p[i] + (k[i] + k[i].transpose()) * eta_s + tau[i];
+            if sigma == DMat2::ZERO {
+                // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
+                (*sigma_rho2, *r) = (DMat2::ZERO, DMat2::ZERO);
+                return;
+            }
+            *sigma_rho2 = sigma * (1.0 / (rho[i] * rho[i]));
+            *r = art.tensor(sigma, p[i], rho[i]);
+        },
+    );
 }
 
 /// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij + F, into `accel`.
 fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
     let art_scale = params.artificial_stress.is_active().then(|| 1.0 / params.kernel.w(params.spacing));
     accel.resize(s.n_fluid, DVec2::ZERO);
-    accel.par_iter_mut().enumerate().for_each(|(i, a)| {
+    accel.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(i, a)| {
         *a = momentum_of(i, s, art_scale) * mass + params.body_force;
     });
 }
