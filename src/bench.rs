@@ -55,6 +55,10 @@ impl BenchResult {
     }
 }
 
+/// Steps run before the clock starts: the first builds the neighbour lists and touches every
+/// buffer for the first time (page faults, which do not share between threads).
+const WARM_UP_STEPS: u64 = 5;
+
 /// Runs `case` for its steps `repeats` times in a pool of `threads` and keeps the median rate.
 pub fn measure(c: &BenchCase, threads: usize, repeats: usize) -> anyhow::Result<BenchResult> {
     let overrides: Vec<String> = c.overrides.iter().map(|s| s.to_string()).collect();
@@ -66,6 +70,9 @@ pub fn measure(c: &BenchCase, threads: usize, repeats: usize) -> anyhow::Result<
         for _ in 0..repeats.max(1) {
             let baseline = memory::reset_peak();
             let mut solver = scenario::build(&case);
+            for _ in 0..WARM_UP_STEPS {
+                solver.advance()?;
+            }
             let start = Instant::now();
             for _ in 0..c.steps {
                 solver.advance()?;
