@@ -163,14 +163,15 @@ impl NeighbourList {
 }
 
 /// Calls `f(i, slice, value)` in parallel for each i, where slice is `data[start[i]..start[i + 1]]`
-/// and value is `per_target[i]`.
+/// and value is `per_target[i]`. Tasks of 64 targets (~10 µs on the drop) keep the two threads
+/// finishing together: a thread left waiting much longer falls asleep and is slow to wake.
 pub fn par_fill_ranges<T: Send, U: Send>(
     data: &mut [T],
     start: &[usize],
     per_target: &mut [U],
     f: impl Fn(usize, &mut [T], &mut U) + Sync,
 ) {
-    const CHUNK: usize = BLOCK;
+    const CHUNK: usize = 64;
     let n = start.len().saturating_sub(1);
     let mut chunks = Vec::with_capacity(n / CHUNK + 1);
     let (mut rest, mut rest_targets) = (data, &mut per_target[..n]);
