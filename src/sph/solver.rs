@@ -211,10 +211,12 @@ pub struct StageTimings {
     /// Stresses and momentum (S10).
     pub forces: Duration,
     pub integrate: Duration,
+    /// The divergence guard's scan of every particle after a step.
+    pub checks: Duration,
 }
 
 impl StageTimings {
-    pub fn stages(&self) -> [(&'static str, Duration); 6] {
+    pub fn stages(&self) -> [(&'static str, Duration); 7] {
         [
             ("ghosts", self.ghosts),
             ("neighbours", self.neighbours),
@@ -222,6 +224,7 @@ impl StageTimings {
             ("walls", self.walls),
             ("forces", self.forces),
             ("integrate", self.integrate),
+            ("checks", self.checks),
         ]
     }
 }
@@ -374,7 +377,10 @@ impl Solver {
         timings.integrate += t0.elapsed();
         self.time += dt;
         self.step += 1;
-        self.check()
+        let t0 = Instant::now();
+        let checked = self.check();
+        self.timings.checks += t0.elapsed();
+        checked
     }
 
     /// Health indicators of the current state.
