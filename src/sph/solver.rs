@@ -241,7 +241,6 @@ struct Scratch {
     /// m/ρ of every particle.
     volume: Vec<Real>,
     tau: Vec<DMat2>,
-    k: Vec<DMat2>,
     /// σ/ρ² of every particle (the pair term of S10).
     sigma_rho2: Vec<DMat2>,
     art: Vec<DMat2>,
@@ -477,8 +476,7 @@ fn locate(
         s.mirror_of.clear();
         s.mirror_of.par_extend(mirror_sources(&params.walls, &state.x, reach));
     }
-    assemble_motion(params, state, s);
-    assemble_density(params, mass, state, s);
+    assemble_motion(params, mass, state, s);
     let t1 = Instant::now();
     if rebuild {
         let walls = s.n_fluid..s.n_fluid + s.n_wall;
@@ -500,8 +498,7 @@ fn forces(
     accel: &mut Vec<DVec2>,
 ) {
     let t0 = Instant::now();
-    assemble_density(params, mass, state, s);
-    assemble_stress(params, state, s);
+    assemble_stress(params, mass, state, s);
     wall_values(params, state, s);
     let t1 = Instant::now();
     stresses(params, s);
@@ -544,62 +541,75 @@ impl<'a> Layout<'a> {
         Origin::Mirror(i, &self.walls[w])
     }
 
+    fn new(params: &'a Params, n_fluid: usize, mirror_of: &'a [(usize, usize)]) -> Self {
+        Self { n_fluid, walls: &params.walls, mirror_of }
+    }
+
     fn len(&self) -> usize {
         self.n_fluid + self.walls.iter().map(|w| w.particles.len()).sum::<usize>() + self.mirror_of.len()
     }
+
+    /// ρ of particle n: the fluid's, ρ₀ on the wall dummies, the source's on a mirror.
+    fn density(&self, n: usize, state: &FluidState, rho0: Real) -> Real {
+        match self.origin(n) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => state.rho[i],
+            Origin::Wall(..) => rho0,
+        }
+    }
+
+    /// Velocity gradient k of particle n from the pair sums of the fluid and the dummies; a mirror
+    /// takes the reflected gradient of its source, k_m = −k_i R.
+    fn velocity_gradient(&self, n: usize, sums: &[PairSums]) -> DMat2 {
+        match self.origin(n) {
+            Origin::Mirror(i, _) => Wall::mirror_gradient(sums[i].k),
+            _ => sums[n].k,
+        }
+    }
 }
 
-/// Lays out the positions and velocities of fluid, wall dummies and the current mirror set in the
-/// scratch arrays. Mirrors (§3.1) sit at the mirrored position with v_m = 2v_o − v_i.
-fn assemble_motion(params: &Params, state: &FluidState, s: &mut Scratch) {
+/// Lays out what the kinematics pass reads of fluid, wall dummies and the current mirror set:
+/// positions, velocities, ρ and m/ρ. Mirrors (§3.1) sit at the mirrored position with
+/// v_m = 2v_o − v_i and the source's ρ; dummies at rest with ρ₀.
+fn assemble_motion(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
     s.n_fluid = state.len();
     s.n_wall = params.walls.iter().map(|w| w.particles.len()).sum();
-    let layout = Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of };
+    let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
     let n = layout.len();
     s.x.resize(n, DVec2::ZERO);
     s.v.resize(n, DVec2::ZERO);
-    s.x.par_iter_mut().zip(&mut s.v).enumerate().with_max_len(LEAF).for_each(|(n, (x, v))| {
+    s.rho.resize(n, 0.0);
+    s.volume.resize(n, 0.0);
+    let all = s.x.par_iter_mut().zip(&mut s.v).zip(&mut s.rho).zip(&mut s.volume).enumerate();
+    all.with_max_len(LEAF).for_each(|(n, (((x, v), rho), volume))| {
         (*x, *v) = match layout.origin(n) {
             Origin::Fluid(i) => (state.x[i], state.v[i]),
             Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
             Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
         };
+        *rho = layout.density(n, state, params.eos.rho0);
+        *volume = mass / *rho;
     });
-    s.k.resize(n, DMat2::ZERO);
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
 }
 
-/// Lays out ρ and m/ρ of the fluid, the wall dummies (ρ₀) and the mirrors (their source's ρ): all
-/// the kinematics pass needs of the material state.
-fn assemble_density(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
-    let layout = Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of };
-    s.rho.resize(s.x.len(), 0.0);
-    s.volume.resize(s.x.len(), 0.0);
-    s.rho.par_iter_mut().zip(&mut s.volume).enumerate().with_max_len(LEAF).for_each(|(n, (rho, volume))| {
-        *rho = match layout.origin(n) {
-            Origin::Fluid(i) | Origin::Mirror(i, _) => state.rho[i],
-            Origin::Wall(..) => params.eos.rho0,
-        };
-        *volume = mass / *rho;
-    });
-}
-
-/// Lays out τ and p = p(ρ) after [`assemble_density`]: the fluid's, zero τ on the wall dummies (their
-/// p and τ follow in [`wall_values`]), the source's on the mirrors.
-fn assemble_stress(params: &Params, state: &FluidState, s: &mut Scratch) {
-    let layout = Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of };
+/// Lays out the material state the forces need, after ρ and τ have advanced: ρ and m/ρ as in
+/// [`assemble_motion`], τ (the fluid's, the source's on a mirror, zero on the dummies, whose p and τ
+/// follow in [`wall_values`]) and p = p(ρ).
+fn assemble_stress(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+    let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
     s.tau.resize(s.x.len(), DMat2::ZERO);
     s.p.resize(s.x.len(), 0.0);
-    s.tau.par_iter_mut().zip(&mut s.p).zip(&s.rho).enumerate().with_max_len(LEAF).for_each(
-        |(n, ((tau, p), &rho))| {
-            *tau = match layout.origin(n) {
-                Origin::Fluid(i) | Origin::Mirror(i, _) => state.tau[i],
-                Origin::Wall(..) => DMat2::ZERO,
-            };
-            *p = params.eos.pressure(rho);
-        },
-    );
+    let all = s.rho.par_iter_mut().zip(&mut s.volume).zip(&mut s.tau).zip(&mut s.p).enumerate();
+    all.with_max_len(LEAF).for_each(|(n, (((rho, volume), tau), p))| {
+        *rho = layout.density(n, state, params.eos.rho0);
+        *volume = mass / *rho;
+        *tau = match layout.origin(n) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => state.tau[i],
+            Origin::Wall(..) => DMat2::ZERO,
+        };
+        *p = params.eos.pressure(*rho);
+    });
 }
 
 /// S13: wall dummies take p (and, with [`WallStress::Shepard`], τ) as Shepard averages over their
@@ -641,7 +651,6 @@ const LANES: usize = 8;
 /// One pass over the pairs of every fluid and wall particle: the kernel values W_ij, ∇_i W_ij
 /// (kept for the later passes), the velocity gradient and the fluid's Dρ/Dt:
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
-/// Mirrors take the reflected gradient of their source, k_m = −k_i R.
 fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
     let t0 = Instant::now();
     let (neighbours, x, v, volume) = (&s.neighbours, &s.x, &s.v, &s.volume);
@@ -650,14 +659,6 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
     s.sums.resize(neighbours.n_targets(), PairSums::default());
     par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
         *sums = kinematics_of(i, &pairs, out);
-    });
-    let (layout, sums) =
-        (Layout { n_fluid: s.n_fluid, walls: &params.walls, mirror_of: &s.mirror_of }, &s.sums);
-    s.k.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(n, k)| {
-        *k = match layout.origin(n) {
-            Origin::Mirror(i, _) => Wall::mirror_gradient(sums[i].k),
-            _ => sums[n].k,
-        };
     });
     timings.kinematics += t0.elapsed();
 }
@@ -715,10 +716,12 @@ fn kinematics_of(i: usize, pairs: &Pairs, out: &mut [PairKernel]) -> PairSums {
 fn stresses(params: &Params, s: &mut Scratch) {
     let eta_s = params.rheology.eta_s;
     let art = params.artificial_stress;
-    let (p, k, tau, rho) = (&s.p, &s.k, &s.tau, &s.rho);
+    let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
+    let (p, tau, rho, sums) = (&s.p, &s.tau, &s.rho, &s.sums);
     s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().with_max_len(LEAF).for_each(
         |(i, (sigma_rho2, r))| {
-            let sigma = DMat2::IDENTITY * -p[i] + (k[i] + k[i].transpose()) * eta_s + tau[i];
+            let k = layout.velocity_gradient(i, sums);
+            let sigma = DMat2::IDENTITY * -p[i] + (k + k.transpose()) * eta_s + tau[i];
             if sigma == DMat2::ZERO {
                 // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
                 (*sigma_rho2, *r) = (DMat2::ZERO, DMat2::ZERO);
