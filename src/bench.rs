@@ -15,7 +15,8 @@ pub struct BenchCase {
 }
 
 /// The seed channel, the PySPH-comparable Newtonian channel (walls at y = 0 and 1, periodic length
-/// 0.4, r₀ = 1/400: 64 000 fluid particles, h = 0.9 r₀), and the paper-resolution PTT drop.
+/// 0.4, r₀ = 1/400: 64 000 fluid particles, h = 0.9 r₀), and the paper-resolution PTT drop at
+/// impact.
 pub const CASES: [BenchCase; 3] = [
     BenchCase { name: "channel-seed", file: "cases/poiseuille_ptt.toml", overrides: &[], steps: 400 },
     BenchCase {
@@ -24,7 +25,16 @@ pub const CASES: [BenchCase; 3] = [
         overrides: &["channel.length=0.4", "discretisation.spacing=0.0025"],
         steps: 60,
     },
-    BenchCase { name: "drop-ptt", file: "cases/drop_ptt.toml", overrides: &[], steps: 40 },
+    // The paper drop at impact: free fall is uniform motion of a stress-free drop, so starting it
+    // 0.6 mm above the plate at the impact speed gives the state with which it reaches the plate
+    // (t = 0.0265 s of the full run); the 200 steps (0.7 ms) then include the wall, its mirrors
+    // and the first spreading, which is what a drop run spends its time on.
+    BenchCase {
+        name: "drop-ptt",
+        file: "cases/drop_ptt.toml",
+        overrides: &["drop.centre=[0.0, 0.0106]", "drop.velocity=[0.0, -1.26]"],
+        steps: 200,
+    },
 ];
 
 /// One measurement.
