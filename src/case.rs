@@ -77,6 +77,10 @@ pub struct Fluid {
     /// tension of the seed channel, enough to keep the tensile instability away (0 lets it grow by t ≈ 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub background_pressure: Option<Real>,
+    /// Monaghan's artificial viscosity α (0 = none, the default). It damps the acoustic waves of
+    /// the weakly compressible fluid; its shear viscosity ≈ αch/8 vanishes with h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub artificial_viscosity: Option<Real>,
 }
 
 /// `[channel]`: planar Poiseuille start-up between walls at y = 0 and y = height, periodic in x.
@@ -489,6 +493,11 @@ impl Case {
             && !(pb.is_finite() && pb >= 0.0)
         {
             return Err(invalid("fluid.background_pressure", pb, "must be ≥ 0 (units of c²ρ₀)"));
+        }
+        if let Some(alpha) = self.fluid.artificial_viscosity
+            && !(alpha.is_finite() && alpha >= 0.0)
+        {
+            return Err(invalid("fluid.artificial_viscosity", alpha, "must be ≥ 0"));
         }
         let r0 = self.discretisation.spacing;
         positive("discretisation.spacing", r0)?;

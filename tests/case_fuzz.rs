@@ -17,6 +17,7 @@ fn keys() -> impl Strategy<Value = String> {
         "fluid.density",
         "fluid.sound_speed",
         "fluid.background_pressure",
+        "fluid.artificial_viscosity",
         "drop.diameter",
         "drop.centre",
         "drop.velocity",

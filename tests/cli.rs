@@ -40,6 +40,7 @@ fn invalid_values_exit_2_and_name_the_key() {
         ("model.colour=3", "colour"),
         ("model.beta=\"high\"", "beta"),
         ("channel.length=0.05", "channel.length"),
+        ("fluid.artificial_viscosity=-0.1", "fluid.artificial_viscosity"),
     ];
     for (set, key) in cases {
         let out = scratch("invalid");

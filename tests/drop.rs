@@ -153,3 +153,33 @@ fn artificial_stress_prevents_the_tensile_instability_of_the_ptt_drop() {
         ptt_sph::scenario::build(&case("cases/drop_ptt.toml", &["discretisation.spacing=4e-4"])).n_fluid()
     );
 }
+
+#[test]
+fn artificial_viscosity_damps_the_acoustic_ringing_after_impact() {
+    // The impact launches pressure waves (ρcV ≈ 16 kPa) that the solvent viscosity damps only over
+    // ~25 ms, and the polymer, elastic at their ~600 Hz, not at all. At r₀ = 5e-4 the median of
+    // max |ρ/ρ₀ − 1| over 0.05 ≤ t ≤ 0.07 s is 0.034 without artificial viscosity and 0.0070 with
+    // α = 0.1 (measured in probes.csv). Asserted: below half. During free fall every pair moves
+    // together (v_ij = 0), so the term must add nothing: the states agree bit for bit.
+    let ringing = |alpha: &str| {
+        let c = case(
+            "cases/drop_ptt.toml",
+            &["discretisation.spacing=5e-4", &format!("fluid.artificial_viscosity={alpha}"), "time.end=0.07"],
+        );
+        let (mut dev, mut falling) = (vec![], None);
+        simulate(&c, |s| {
+            if s.time >= 0.05 && s.step % 5 == 0 {
+                dev.push(s.indicators().density_deviation);
+            }
+            if falling.is_none() && s.time >= 0.02 {
+                falling = Some(s.state.clone());
+            }
+        })
+        .expect("the drop run stays stable");
+        dev.sort_by(Real::total_cmp);
+        (dev[dev.len() / 2], falling.expect("reached t = 0.02"))
+    };
+    let ((undamped, fall_0), (damped, fall_1)) = (ringing("0"), ringing("0.1"));
+    assert!(damped < 0.5 * undamped, "ringing with α = 0.1: {damped}, without: {undamped}");
+    assert_eq!(fall_0, fall_1, "artificial viscosity acted during free fall");
+}

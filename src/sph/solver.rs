@@ -37,6 +37,8 @@ pub struct Params {
     /// Body force per unit mass F [m/s²].
     pub body_force: DVec2,
     pub artificial_stress: ArtificialStress,
+    /// Monaghan's artificial viscosity α (0: none).
+    pub artificial_viscosity: Real,
     pub periodic: Option<PeriodicX>,
     pub walls: Vec<Wall>,
     /// How the wall dummies get their polymer stress.
@@ -736,16 +738,37 @@ fn stresses(params: &Params, s: &mut Scratch) {
 /// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij + F, into `accel`.
 fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
     let art_scale = params.artificial_stress.is_active().then(|| 1.0 / params.kernel.w(params.spacing));
+    let h = params.kernel.h;
+    let viscosity = (params.artificial_viscosity > 0.0).then_some(ArtificialViscosity {
+        alpha_c_h: params.artificial_viscosity * params.eos.c * h,
+        eps_h2: 0.01 * h * h,
+        periodic: params.periodic,
+    });
     accel.resize(s.n_fluid, DVec2::ZERO);
     accel.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(i, a)| {
-        *a = momentum_of(i, s, art_scale) * mass + params.body_force;
+        *a = momentum_of(i, s, art_scale, viscosity) * mass + params.body_force;
     });
 }
 
-/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij of S10 for target i; also compiled
-/// for AVX2, as [`kinematics_of`]. `art_scale` is 1/W(r₀) where there is artificial stress.
+/// Monaghan's (1992) artificial viscosity, not in the seed: for approaching pairs,
+/// Π_ij = −α c h (v_ij·x_ij) / ((r_ij² + 0.01h²) ρ̄_ij), and Dv_i/Dt gains −Σ_j m_j Π_ij ∇_i W_ij.
+#[derive(Clone, Copy)]
+struct ArtificialViscosity {
+    alpha_c_h: Real,
+    eps_h2: Real,
+    periodic: Option<PeriodicX>,
+}
+
+/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ − Π_ij I) · ∇_i W_ij of S10 for target i; also
+/// compiled for AVX2, as [`kinematics_of`]. `art_scale` is 1/W(r₀) where there is artificial
+/// stress.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn momentum_of(i: usize, s: &Scratch, art_scale: Option<Real>) -> DVec2 {
+fn momentum_of(
+    i: usize,
+    s: &Scratch,
+    art_scale: Option<Real>,
+    viscosity: Option<ArtificialViscosity>,
+) -> DVec2 {
     let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
     let base = neighbours.start[i];
     let mut acc = DVec2::ZERO;
@@ -756,6 +779,15 @@ fn momentum_of(i: usize, s: &Scratch, art_scale: Option<Real>) -> DVec2 {
             m_ij += (art[i] + art[j]) * artificial_stress::pair_factor(w, inv_w_r0);
         }
         acc += m_ij * g;
+        if let Some(av) = viscosity {
+            let x_ij = delta(av.periodic, s.x[i], s.x[j]);
+            let approach = (s.v[i] - s.v[j]).dot(x_ij);
+            if approach < 0.0 {
+                let rho_ij = 0.5 * (s.rho[i] + s.rho[j]);
+                let pi_ij = -av.alpha_c_h * approach / ((x_ij.length_squared() + av.eps_h2) * rho_ij);
+                acc -= g * pi_ij;
+            }
+        }
     }
     acc
 }
