@@ -746,7 +746,12 @@ fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
     });
     accel.resize(s.n_fluid, DVec2::ZERO);
     accel.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(i, a)| {
-        *a = momentum_of(i, s, art_scale, viscosity) * mass + params.body_force;
+        let stress = momentum_of(i, s, art_scale);
+        let pairs = match viscosity {
+            Some(av) => stress + artificial_viscosity_of(i, s, av),
+            None => stress,
+        };
+        *a = pairs * mass + params.body_force;
     });
 }
 
@@ -759,16 +764,10 @@ struct ArtificialViscosity {
     periodic: Option<PeriodicX>,
 }
 
-/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ − Π_ij I) · ∇_i W_ij of S10 for target i; also
-/// compiled for AVX2, as [`kinematics_of`]. `art_scale` is 1/W(r₀) where there is artificial
-/// stress.
+/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij of S10 for target i; also compiled
+/// for AVX2, as [`kinematics_of`]. `art_scale` is 1/W(r₀) where there is artificial stress.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn momentum_of(
-    i: usize,
-    s: &Scratch,
-    art_scale: Option<Real>,
-    viscosity: Option<ArtificialViscosity>,
-) -> DVec2 {
+fn momentum_of(i: usize, s: &Scratch, art_scale: Option<Real>) -> DVec2 {
     let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
     let base = neighbours.start[i];
     let mut acc = DVec2::ZERO;
@@ -779,14 +778,23 @@ fn momentum_of(
             m_ij += (art[i] + art[j]) * artificial_stress::pair_factor(w, inv_w_r0);
         }
         acc += m_ij * g;
-        if let Some(av) = viscosity {
-            let x_ij = delta(av.periodic, s.x[i], s.x[j]);
-            let approach = (s.v[i] - s.v[j]).dot(x_ij);
-            if approach < 0.0 {
-                let rho_ij = 0.5 * (s.rho[i] + s.rho[j]);
-                let pi_ij = -av.alpha_c_h * approach / ((x_ij.length_squared() + av.eps_h2) * rho_ij);
-                acc -= g * pi_ij;
-            }
+    }
+    acc
+}
+
+/// −Σ_j Π_ij ∇_i W_ij for target i (see [`ArtificialViscosity`]); a pass of its own, so that the
+/// stress pass stays as fast when the term is off.
+fn artificial_viscosity_of(i: usize, s: &Scratch, av: ArtificialViscosity) -> DVec2 {
+    let base = s.neighbours.start[i];
+    let mut acc = DVec2::ZERO;
+    for (n, &j) in s.neighbours.of(i).iter().enumerate() {
+        let j = j as usize;
+        let x_ij = delta(av.periodic, s.x[i], s.x[j]);
+        let approach = (s.v[i] - s.v[j]).dot(x_ij);
+        if approach < 0.0 {
+            let rho_ij = 0.5 * (s.rho[i] + s.rho[j]);
+            let pi_ij = -av.alpha_c_h * approach / ((x_ij.length_squared() + av.eps_h2) * rho_ij);
+            acc -= s.kern[base + n].grad_w * pi_ij;
         }
     }
     acc
