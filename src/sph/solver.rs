@@ -547,10 +547,6 @@ impl<'a> Layout<'a> {
         Self { n_fluid, walls: &params.walls, mirror_of }
     }
 
-    fn len(&self) -> usize {
-        self.n_fluid + self.walls.iter().map(|w| w.particles.len()).sum::<usize>() + self.mirror_of.len()
-    }
-
     /// ρ of particle n: the fluid's, ρ₀ on the wall dummies, the source's on a mirror.
     fn density(&self, n: usize, state: &FluidState, rho0: Real) -> Real {
         match self.origin(n) {
@@ -576,7 +572,7 @@ fn assemble_motion(params: &Params, mass: Real, state: &FluidState, s: &mut Scra
     s.n_fluid = state.len();
     s.n_wall = params.walls.iter().map(|w| w.particles.len()).sum();
     let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
-    let n = layout.len();
+    let n = s.n_fluid + s.n_wall + s.mirror_of.len();
     s.x.resize(n, DVec2::ZERO);
     s.v.resize(n, DVec2::ZERO);
     s.rho.resize(n, 0.0);
