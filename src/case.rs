@@ -4,6 +4,7 @@
 //! `--set KEY=VALUE` overrides edit the TOML document before it is parsed, so errors still
 //! point at a line.
 
+use crate::sph::artificial_stress::PairWeight;
 use crate::sph::{ArtificialStress, Constitutive, Quintic, Real};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -144,6 +145,29 @@ pub struct ArtificialStressSpec {
     /// ε of Monaghan's and the principal-axis form, b of the component-wise form.
     #[serde(default)]
     pub coefficient: Real,
+    /// Which pairs it acts on (default: those closer than r₀).
+    #[serde(default)]
+    pub pair_weight: PairWeightName,
+}
+
+/// The pair-weight names of case files (see [`crate::sph::artificial_stress::PairWeight`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PairWeightName {
+    /// min(f, 1)⁴ on every pair: the seed's f⁴, capped at 1.
+    Seed,
+    /// min(f⁴ − 1, 1/b) on pairs closer than r₀.
+    #[default]
+    Excess,
+}
+
+impl From<PairWeightName> for PairWeight {
+    fn from(w: PairWeightName) -> Self {
+        match w {
+            PairWeightName::Seed => PairWeight::Seed,
+            PairWeightName::Excess => PairWeight::Excess,
+        }
+    }
 }
 
 /// Where the wall dummies' polymer stress comes from (see [`crate::sph::WallStress`]).
@@ -263,7 +287,11 @@ pub struct Case {
 }
 
 fn no_artificial_stress() -> ArtificialStressSpec {
-    ArtificialStressSpec { form: ArtificialStressForm::None, coefficient: 0.0 }
+    ArtificialStressSpec {
+        form: ArtificialStressForm::None,
+        coefficient: 0.0,
+        pair_weight: PairWeightName::Excess,
+    }
 }
 
 /// The flow geometry of a validated case.

@@ -76,6 +76,7 @@ fn setup(case: &Case) -> (Params, FluidState) {
         },
         body_force: DVec2::from(phys.body_force),
         artificial_stress: case.artificial_stress(),
+        pair_weight: case.artificial_stress.pair_weight.into(),
         artificial_viscosity: case.fluid.artificial_viscosity.unwrap_or(0.0),
         periodic,
         walls,

@@ -37,6 +37,7 @@ fn invalid_values_exit_2_and_name_the_key() {
         ("time.dt=0", "time.dt"),
         ("model.constitutive=maxwell", "constitutive"),
         ("artificial_stress.form=magic", "form"),
+        ("artificial_stress.pair_weight=all", "pair_weight"),
         ("model.colour=3", "colour"),
         ("model.beta=\"high\"", "beta"),
         ("channel.length=0.05", "channel.length"),

@@ -70,10 +70,9 @@ fn free_fall_and_contact_follow_the_exact_solution() {
 fn newtonian_drop_spreads_monotonically_with_a_convex_top() {
     // After impact the width never decreases (tolerance 1e-9 m); at t = 0.06 s the top surface,
     // binned in x by 4r₀ (wider than the kernel support 2.7r₀: the scale SPH resolves), rises
-    // monotonically to its summit and falls after it (tolerance r₀; measured 0.00 / 0.34 / 0.32 r₀
-    // at r₀ = 8e-4 / 6e-4 / 5e-4). Finer bins of 2r₀ see a particle-scale gap on the axis, where the
-    // ring layout's centre meets the stagnation-point flow (1.25 / 0.92 / 3.0 r₀); it is there with
-    // the midpoint integrator too.
+    // monotonically to its summit and falls after it (tolerance r₀; measured 0.04 / 0.00 / 0.05 r₀
+    // at r₀ = 8e-4 / 6e-4 / 5e-4, and 0.10 / 0.35 / 0.05 r₀ with bins of 2r₀: the particle-scale gap
+    // on the axis that the seed's pair weight left there, 1.25 / 0.92 / 3.0 r₀, is gone).
     let c = case("cases/drop_newtonian.toml", &["discretisation.spacing=8e-4", "time.end=0.06"]);
     let (h, solver) = history(&c, 10);
     let after: Vec<_> = h.iter().filter(|s| s[0] > 0.0266).collect();
@@ -107,9 +106,8 @@ fn newtonian_drop_spreads_monotonically_with_a_convex_top() {
 #[test]
 fn artificial_stress_prevents_the_tensile_instability_of_the_ptt_drop() {
     // The clustering indicator (smallest fluid pair distance / r₀), median over 0.04 ≤ t ≤ 0.1 s:
-    // without artificial stress pairs collapse (measured 0.0045 in probes.csv of the same run), with
-    // the principal-axis form they do not (measured 0.27). Asserted: below 0.02 without, above 0.05
-    // with, and 10× apart.
+    // without artificial stress pairs collapse (measured 0.0055), with the principal-axis form they
+    // do not (measured 0.65). Asserted: below 0.02 without, above 0.05 with, and 10× apart.
     // The run with artificial stress also checks symmetry and the width's first maximum.
     let run = |form: &str| {
         let c = case(
@@ -134,10 +132,9 @@ fn artificial_stress_prevents_the_tensile_instability_of_the_ptt_drop() {
     assert!(m_with > 0.05, "with artificial stress the pairs collapsed: {m_with}");
     assert!(m_with > 10.0 * m_without, "{m_with} vs {m_without}");
     // Mirror symmetry, broken only by round-off that the flow amplifies. The centroid stays within
-    // 0.5 r₀ of the axis (measured 0.28 r₀; the component-wise form, which breaks the symmetry,
-    // gives 1.96 r₀), and while the drop spreads, up to the width's first maximum, the extents are
-    // symmetric to 0.1 r₀ (measured 0.07 r₀). Later the extents follow single particles shed at
-    // the rim (up to 2 r₀ apart, measured), which the x-extent counts.
+    // 0.5 r₀ of the axis (measured 0.45 r₀; the component-wise form, which breaks the symmetry,
+    // gave 1.96 r₀), and while the drop spreads, up to the width's first maximum (t = 0.044 s), the
+    // extents are symmetric to 0.1 r₀ (measured 0.085 r₀).
     let r0 = 4e-4;
     let (i_max, w_max) =
         with.iter().enumerate().fold((0, 0.0), |a, (i, s)| if s[1] > a.1 { (i, s[1]) } else { a });
@@ -160,11 +157,18 @@ fn artificial_viscosity_damps_the_acoustic_ringing_after_impact() {
     // ~25 ms, and the polymer, elastic at their ~600 Hz, not at all. At r₀ = 5e-4 the median of
     // max |ρ/ρ₀ − 1| over 0.05 ≤ t ≤ 0.07 s is 0.034 without artificial viscosity and 0.0070 with
     // α = 0.1 (measured in probes.csv). Asserted: below half. During free fall every pair moves
-    // together (v_ij = 0), so the term must add nothing: the states agree bit for bit.
+    // together (v_ij = 0), so the term must add nothing: the states agree bit for bit. Both runs
+    // use the seed's pair weight: with the default one, which pushes only close pairs apart, the
+    // undamped drop does not survive the ringing (density guard at t = 0.036 s).
     let ringing = |alpha: &str| {
         let c = case(
             "cases/drop_ptt.toml",
-            &["discretisation.spacing=5e-4", &format!("fluid.artificial_viscosity={alpha}"), "time.end=0.07"],
+            &[
+                "discretisation.spacing=5e-4",
+                "artificial_stress.pair_weight=seed",
+                &format!("fluid.artificial_viscosity={alpha}"),
+                "time.end=0.07",
+            ],
         );
         let (mut dev, mut falling) = (vec![], None);
         simulate(&c, |s| {
@@ -182,4 +186,42 @@ fn artificial_viscosity_damps_the_acoustic_ringing_after_impact() {
     let ((undamped, fall_0), (damped, fall_1)) = (ringing("0"), ringing("0.1"));
     assert!(damped < 0.5 * undamped, "ringing with α = 0.1: {damped}, without: {undamped}");
     assert_eq!(fall_0, fall_1, "artificial viscosity acted during free fall");
+}
+
+#[test]
+fn the_ptt_drop_spreads_retracts_and_spreads_again_ending_wider_for_larger_epsilon() {
+    // The seed's three stages and its fig 7, at r₀ = 4e-4 m: for each ε the body width rises to
+    // a maximum before t = 0.06 s, falls by more than 2r₀ to a minimum and rises again by more
+    // than r₀ by t = 0.1 s; and the late width, averaged over 0.09 ≤ t ≤ 0.1 s, grows with ε.
+    // Measured in probes.csv: 4.04 / 4.22 / 4.33 / 4.51 cm for ε = 0.01 / 0.1 / 0.25 / 0.5, steps
+    // of 2.7–4.3 %; starting the ε = 0.01 drop 1e-11 m higher moves its late width by 1.7 % (a rim
+    // particle that leaves the body or not), so the average, not one instant, is compared.
+    let r0 = 4e-4;
+    let late: Vec<Real> = ["0.01", "0.1", "0.25", "0.5"]
+        .iter()
+        .map(|eps| {
+            let c = case(
+                "cases/drop_ptt.toml",
+                &["discretisation.spacing=4e-4", &format!("model.epsilon={eps}")],
+            );
+            let mut w = vec![];
+            simulate(&c, |s| {
+                if s.step % 20 == 0 {
+                    w.push((s.time, value(s, "body_width")));
+                }
+            })
+            .expect("the drop run stays stable");
+            let (i_max, &(t_max, w_max)) =
+                w.iter().enumerate().max_by(|a, b| a.1.1.total_cmp(&b.1.1)).expect("samples");
+            let (i_min, &(_, w_min)) =
+                w[i_max..].iter().enumerate().min_by(|a, b| a.1.1.total_cmp(&b.1.1)).expect("samples");
+            assert!(t_max < 0.06, "ε = {eps}: the first maximum at t = {t_max}");
+            assert!(w_min < w_max - 2.0 * r0, "ε = {eps}: no retraction ({w_max} -> {w_min})");
+            let w_end = w.last().expect("samples").1;
+            assert!(i_max + i_min < w.len() - 1 && w_end > w_min + r0, "ε = {eps}: no second spreading");
+            let tail: Vec<Real> = w.iter().filter(|s| s.0 >= 0.09).map(|s| s.1).collect();
+            tail.iter().sum::<Real>() / tail.len() as Real
+        })
+        .collect();
+    assert!(late.windows(2).all(|p| p[1] > p[0]), "late width against ε: {late:?}");
 }

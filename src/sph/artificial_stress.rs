@@ -1,15 +1,26 @@
 //! Artificial stress against the tensile instability.
 //!
 //! Each form gives a tensor R_i from the particle's total stress σ_i; the momentum equation then
-//! gains Σ_j m_j (R_i + R_j) f_ijⁿ · ∇_i W_ij with f_ij = min(W(r_ij)/W(r₀), 1) and n = 4.
-//! Tensors are in the σ-convention (tension positive), so a repulsive correction is negative.
+//! gains Σ_j m_j (R_i + R_j) F_ij · ∇_i W_ij, where the pair weight F_ij is a function of
+//! f_ij = W(r_ij)/W(r₀) with n = 4 ([`PairWeight`]). Tensors are in the σ-convention (tension
+//! positive), so a repulsive correction is negative.
 //!
-//! The cap f ≤ 1 departs from Monaghan (2000) and Gray et al. (2001), whose f grows for pairs
-//! closer than r₀. With h = 0.9r₀ it grows fast (W(0)/W(r₀) = 3.19, so f⁴ reaches 100), and at a
-//! free surface, where a particle's own term R_i Σ_j m_j f⁴ ∇W_ij does not cancel, b·f⁴ > 1 makes
-//! the correction outweigh the tension it corrects: lower density, more tension, more push. The
-//! drop at rest was seen to be linearly unstable (noise of 1e-11 Pa grew 3.6 % per step), and every
-//! form diverged within a millisecond of impact at r₀ = 4e-4 and 2e-4 m. With the cap they run.
+//! **Seed weight, F = min(f, 1)ⁿ on every pair.** The cap f ≤ 1 departs from Monaghan (2000) and
+//! Gray et al. (2001), whose f grows for pairs closer than r₀. With h = 0.9r₀ it grows fast
+//! (W(0)/W(r₀) = 3.19, so f⁴ reaches 100), and at a free surface, where a particle's own term
+//! R_i Σ_j m_j f⁴ ∇W_ij does not cancel, b·f⁴ > 1 makes the correction outweigh the tension it
+//! corrects: lower density, more tension, more push. The drop at rest was seen to be linearly
+//! unstable, and every form diverged within a millisecond of impact at r₀ = 4e-4 and 2e-4 m.
+//! Capped, the weight acts on every neighbour, and for a smooth R the pair sum is a consistent
+//! divergence: Σ_j V_j (R_i + R_j) F_ij ∇_i W_ij → c_F ∇·R with c_F = −Σ_j V_j F_ij r_ij W'_ij x̂²,
+//! 0.58 on a square and 0.75 on a hexagonal lattice. The correction is then an extra stress
+//! −b c_F σ⁺ of the continuum: at b = 0.6 the tensile principal stresses lose 35–45 % at every
+//! resolution, and the collapsed pairs come back as r₀ shrinks (README, "Drop convergence").
+//!
+//! **Excess weight (default), F = min(fⁿ − 1, 1/b) for pairs closer than r₀, 0 beyond.** Only
+//! pairs that have come closer than the lattice spacing are pushed apart, so on an undisturbed
+//! lattice c_F = 0 and the correction vanishes where the particles are in order; the cap b·F ≤ 1
+//! keeps the push below the tension it corrects (a cap of 3/b diverged at impact).
 
 use super::Real;
 use glam::{DMat2, DVec2};
@@ -17,9 +28,36 @@ use glam::{DMat2, DVec2};
 /// The exponent n of f_ij.
 pub const EXPONENT: i32 = 4;
 
-/// f_ijⁿ with f_ij = min(W(r_ij)/W(r₀), 1) (see the module note on the cap), from 1/W(r₀).
-pub fn pair_factor(w_ij: Real, inv_w_r0: Real) -> Real {
-    (w_ij * inv_w_r0).min(1.0).powi(EXPONENT)
+/// Which pairs the correction acts on (see the module note).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairWeight {
+    /// F = min(f, 1)ⁿ on every pair: the seed's fⁿ, capped at 1.
+    Seed,
+    /// F = min(fⁿ − 1, 1/b) on pairs closer than r₀, 0 beyond.
+    Excess,
+}
+
+/// F_ij as a function of W(r_ij) for one weight and coefficient b.
+#[derive(Clone, Copy, Debug)]
+pub struct PairFactor {
+    weight: PairWeight,
+    inv_w_r0: Real,
+    cap: Real,
+}
+
+impl PairFactor {
+    /// From W(r₀) and the form's coefficient b.
+    pub fn new(weight: PairWeight, w_r0: Real, coefficient: Real) -> Self {
+        Self { weight, inv_w_r0: 1.0 / w_r0, cap: 1.0 / coefficient }
+    }
+
+    pub fn of(&self, w_ij: Real) -> Real {
+        let f = w_ij * self.inv_w_r0;
+        match self.weight {
+            PairWeight::Seed => f.min(1.0).powi(EXPONENT),
+            PairWeight::Excess => (f.powi(EXPONENT) - 1.0).clamp(0.0, self.cap),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,6 +80,15 @@ pub enum ArtificialStress {
 impl ArtificialStress {
     pub fn is_active(&self) -> bool {
         !matches!(self, ArtificialStress::None)
+    }
+
+    /// ε or b.
+    pub fn coefficient(&self) -> Real {
+        match *self {
+            ArtificialStress::None => 0.0,
+            ArtificialStress::Monaghan { epsilon } | ArtificialStress::Principal { epsilon } => epsilon,
+            ArtificialStress::Component { b } => b,
+        }
     }
 
     /// R_i for a particle with total stress σ, pressure p and density ρ.
@@ -89,6 +136,7 @@ fn principal_map(sigma: DMat2, r: impl Fn(Real) -> Real) -> DMat2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sph::Quintic;
 
     #[test]
     fn principal_map_acts_on_the_principal_stresses_of_a_rotated_tensor() {
@@ -130,9 +178,50 @@ mod tests {
     }
 
     #[test]
-    fn pair_factor_is_capped_at_one() {
-        assert_eq!(pair_factor(2.0, 1.0), 1.0);
-        assert!((pair_factor(0.5, 1.0) - 0.0625).abs() < 1e-15);
+    fn pair_factors_are_capped() {
+        let seed = PairFactor::new(PairWeight::Seed, 1.0, 0.5);
+        assert_eq!(seed.of(2.0), 1.0);
+        assert!((seed.of(0.5) - 0.0625).abs() < 1e-15);
+        let excess = PairFactor::new(PairWeight::Excess, 1.0, 0.5);
+        assert_eq!(excess.of(0.5), 0.0);
+        assert!((excess.of(1.1) - (1.1f64.powi(4) - 1.0)).abs() < 1e-15);
+        assert_eq!(excess.of(2.0), 2.0); // 2⁴ − 1 = 15, capped at 1/b
+    }
+
+    /// c_F = −Σ_j V_j F_ij r_ij W'(r_ij) x̂_ij² over a lattice of spacing `a`·r₀ (unit volume
+    /// r₀² per particle): the factor by which a smooth R enters the momentum equation.
+    fn lattice_moment(hexagonal: bool, a: Real, weight: PairWeight) -> Real {
+        let (r0, kernel) = (1.0, Quintic::new(0.9));
+        let factor = PairFactor::new(weight, kernel.w(r0), 0.6);
+        let (dy, volume) = if hexagonal { (0.75f64.sqrt(), 0.75f64.sqrt()) } else { (1.0, 1.0) };
+        let mut c = 0.0;
+        for row in -6i32..=6 {
+            for col in -6i32..=6 {
+                let shift = if hexagonal && row % 2 != 0 { 0.5 } else { 0.0 };
+                let (x, y) = (a * (col as Real + shift), a * dy * row as Real);
+                let r = x.hypot(y);
+                if r > 0.0 {
+                    c -= volume * a * a * factor.of(kernel.w(r)) * r * kernel.dw_dr(r) * (x / r).powi(2);
+                }
+            }
+        }
+        c
+    }
+
+    #[test]
+    fn the_seed_weight_is_an_extra_stress_the_excess_weight_is_not() {
+        // F = 1 gives the consistency Σ_j V_j x_ji ⊗ ∇_i W = I; the seed weight a fixed fraction
+        // of it, c_F = 0.577 (square) and 0.746 (hexagonal), so b·c_F of the tensile stress at any
+        // resolution; the excess weight nothing on a lattice at r₀, and little on one compressed
+        // by 1 % in density (a = 0.995: c_F = 0.028 and 0.036).
+        for hexagonal in [false, true] {
+            let seed = lattice_moment(hexagonal, 1.0, PairWeight::Seed);
+            let (lo, hi) = if hexagonal { (0.74, 0.76) } else { (0.57, 0.59) };
+            assert!((lo..hi).contains(&seed), "c_F = {seed} (hexagonal: {hexagonal})");
+            assert_eq!(lattice_moment(hexagonal, 1.0, PairWeight::Excess), 0.0);
+            let compressed = lattice_moment(hexagonal, 0.995, PairWeight::Excess);
+            assert!(compressed > 0.0 && compressed < 0.05, "c_F = {compressed} at 1 % compression");
+        }
     }
 
     #[test]

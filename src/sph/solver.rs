@@ -10,7 +10,7 @@
 //! acoustic time-step limit. The stress ODE S11 is advanced by the midpoint rule under the
 //! step's velocity gradient.
 
-use super::artificial_stress::{self, ArtificialStress};
+use super::artificial_stress::{ArtificialStress, PairFactor, PairWeight};
 use super::constitutive::Rheology;
 use super::eos::Eos;
 use super::kernel::Quintic;
@@ -37,6 +37,8 @@ pub struct Params {
     /// Body force per unit mass F [m/s²].
     pub body_force: DVec2,
     pub artificial_stress: ArtificialStress,
+    /// Which pairs the artificial stress acts on.
+    pub pair_weight: PairWeight,
     /// Monaghan's artificial viscosity α (0: none).
     pub artificial_viscosity: Real,
     pub periodic: Option<PeriodicX>,
@@ -731,9 +733,12 @@ fn stresses(params: &Params, s: &mut Scratch) {
     );
 }
 
-/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij + F, into `accel`.
+/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F, into `accel`.
 fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
-    let art_scale = params.artificial_stress.is_active().then(|| 1.0 / params.kernel.w(params.spacing));
+    let art = &params.artificial_stress;
+    let pair_factor = art
+        .is_active()
+        .then(|| PairFactor::new(params.pair_weight, params.kernel.w(params.spacing), art.coefficient()));
     let h = params.kernel.h;
     let viscosity = (params.artificial_viscosity > 0.0).then_some(ArtificialViscosity {
         alpha_c_h: params.artificial_viscosity * params.eos.c * h,
@@ -742,7 +747,7 @@ fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
     });
     accel.resize(s.n_fluid, DVec2::ZERO);
     accel.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(i, a)| {
-        let stress = momentum_of(i, s, art_scale);
+        let stress = momentum_of(i, s, pair_factor);
         let pairs = match viscosity {
             Some(av) => stress + artificial_viscosity_of(i, s, av),
             None => stress,
@@ -760,18 +765,18 @@ struct ArtificialViscosity {
     periodic: Option<PeriodicX>,
 }
 
-/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) f_ijⁿ) · ∇_i W_ij of S10 for target i; also compiled
-/// for AVX2, as [`kinematics_of`]. `art_scale` is 1/W(r₀) where there is artificial stress.
+/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij of S10 for target i; also compiled
+/// for AVX2, as [`kinematics_of`]. `pair_factor` gives F_ij where there is artificial stress.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn momentum_of(i: usize, s: &Scratch, art_scale: Option<Real>) -> DVec2 {
+fn momentum_of(i: usize, s: &Scratch, pair_factor: Option<PairFactor>) -> DVec2 {
     let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
     let base = neighbours.start[i];
     let mut acc = DVec2::ZERO;
     for (n, &j) in neighbours.of(i).iter().enumerate() {
         let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
         let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
-        if let Some(inv_w_r0) = art_scale {
-            m_ij += (art[i] + art[j]) * artificial_stress::pair_factor(w, inv_w_r0);
+        if let Some(factor) = pair_factor {
+            m_ij += (art[i] + art[j]) * factor.of(w);
         }
         acc += m_ij * g;
     }

@@ -1,7 +1,7 @@
 //! The explorer window: controls, the particle view (the shared renderer, as a texture), live plots.
 
 use super::worker::{Command, Event, Frame, ModelChange, Sample, Status};
-use crate::case::{ArtificialStressForm, Case, Geometry, ModelName};
+use crate::case::{ArtificialStressForm, Case, Geometry, ModelName, PairWeightName};
 use crate::render::{self, Field, FrameSettings, Range, Snapshot};
 use crate::sph::Real;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -314,6 +314,17 @@ impl Explorer {
             },
         );
         ui.add(egui::Slider::new(&mut m.artificial_stress.coefficient, 0.0..=1.0).text("coefficient"));
+        egui::ComboBox::from_label("pairs")
+            .selected_text(format!("{:?}", m.artificial_stress.pair_weight))
+            .show_ui(ui, |ui| {
+                for v in [PairWeightName::Excess, PairWeightName::Seed] {
+                    ui.selectable_value(&mut m.artificial_stress.pair_weight, v, format!("{v:?}"));
+                }
+            })
+            .response
+            .on_hover_text(
+                "Excess: only pairs closer than r₀ are pushed apart. Seed: every pair, min(f, 1)⁴",
+            );
         if m != self.controls.model {
             self.controls.model = m.clone();
             self.send(Command::SetModel(m));
