@@ -305,7 +305,7 @@ fn colour_bar(img: &mut RgbaImage, font: &text::Font, field: Field, lo: Real, hi
         for x in (x0 + 22)..(x0 + 28).min(w) {
             img.put_pixel(x, y.round().clamp(0.0, h as Real - 1.0) as u32, TEXT);
         }
-        font.draw(img, x0 as Real + 32.0, y - 7.0, 14.0, TEXT, &format_tick(value));
+        font.draw(img, x0 as Real + 32.0, y - 7.0, 14.0, TEXT, &format_tick(value, lo.abs().max(hi.abs())));
     }
 }
 
@@ -326,9 +326,15 @@ fn wrap(font: &text::Font, size: f32, width: f32, caption: &str) -> Vec<String> 
     lines
 }
 
-fn format_tick(v: Real) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-2..1e4).contains(&a) { format!("{v:.2e}") } else { format!("{v:.3}") }
+/// A colour-bar label with three significant figures of the bar's `scale` (its largest |value|),
+/// so that every label of one bar has the same notation.
+fn format_tick(v: Real, scale: Real) -> String {
+    if scale > 0.0 && !(1e-2..1e4).contains(&scale) {
+        format!("{v:.2e}")
+    } else {
+        let digits = (2 - scale.max(1e-2).log10().floor() as i32).clamp(0, 4) as usize;
+        format!("{v:.digits$}")
+    }
 }
 
 /// An anti-aliased filled disc (coverage from the distance to the edge).
@@ -387,4 +393,22 @@ pub fn save_png_atomic(img: &RgbaImage, path: &Path) -> anyhow::Result<()> {
     img.save_with_format(&tmp, image::ImageFormat::Png)?;
     std::fs::rename(&tmp, path)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::format_tick;
+
+    #[test]
+    fn the_labels_of_one_colour_bar_share_their_notation() {
+        let ticks = |lo: f64, hi: f64| {
+            (0..=4)
+                .map(|k| format_tick(lo + k as f64 / 4.0 * (hi - lo), lo.abs().max(hi.abs())))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(ticks(-1.92e4, 1.92e4), ["-1.92e4", "-9.60e3", "0.00e0", "9.60e3", "1.92e4"]);
+        assert_eq!(ticks(0.0, 25.0), ["0.0", "6.2", "12.5", "18.8", "25.0"]);
+        assert_eq!(ticks(0.0, 0.5), ["0.000", "0.125", "0.250", "0.375", "0.500"]);
+        assert_eq!(ticks(0.0, 1e-3), ["0.00e0", "2.50e-4", "5.00e-4", "7.50e-4", "1.00e-3"]);
+    }
 }
