@@ -20,7 +20,7 @@
 //! **Excess weight (default), F = min(fⁿ − 1, 1/b) for pairs closer than r₀, 0 beyond.** Only
 //! pairs that have come closer than the lattice spacing are pushed apart, so on an undisturbed
 //! lattice c_F = 0 and the correction vanishes where the particles are in order; the cap b·F ≤ 1
-//! keeps the push below the tension it corrects (a cap of 3/b diverged at impact).
+//! keeps the push below the tension it corrects (at r₀ = 4e-4 m, F ≤ 5 diverged at impact).
 
 use super::Real;
 use glam::{DMat2, DVec2};

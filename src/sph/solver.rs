@@ -268,6 +268,8 @@ struct PairSums {
     drho: Real,
     /// Distance to the nearest fluid neighbour (∞ when it has none; for fluid particles only).
     nearest: Real,
+    /// −Σ_j Π_ij ∇_i W_ij, the artificial viscosity's acceleration over m (see [`Pairs`]).
+    viscous: DVec2,
 }
 
 /// Kernel values of one pair, computed once per evaluation and used by every pass.
@@ -649,21 +651,32 @@ fn wall_values(params: &Params, state: &FluidState, s: &mut Scratch) {
 const LANES: usize = 8;
 
 /// One pass over the pairs of every fluid and wall particle: the kernel values W_ij, ∇_i W_ij
-/// (kept for the later passes), the velocity gradient and the fluid's Dρ/Dt:
+/// (kept for the later passes), the velocity gradient, the fluid's Dρ/Dt and the artificial
+/// viscosity's pair sum:
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
 fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
     let t0 = Instant::now();
-    let (neighbours, x, v, volume) = (&s.neighbours, &s.x, &s.v, &s.volume);
-    let pairs = Pairs { params, mass, n_fluid: s.n_fluid, neighbours, x, v, volume };
+    let (neighbours, x, v, rho, volume) = (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume);
+    let h = params.kernel.h;
+    let (two_alpha_c_h, eps_h2) = (2.0 * params.artificial_viscosity * params.eos.c * h, 0.01 * h * h);
+    let pairs =
+        Pairs { params, mass, n_fluid: s.n_fluid, neighbours, x, v, rho, volume, two_alpha_c_h, eps_h2 };
+    let viscous = two_alpha_c_h > 0.0;
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     s.sums.resize(neighbours.n_targets(), PairSums::default());
     par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
-        *sums = kinematics_of(i, &pairs, out);
+        *sums = if viscous {
+            kinematics_of::<true>(i, &pairs, out)
+        } else {
+            kinematics_of::<false>(i, &pairs, out)
+        };
     });
     timings.kinematics += t0.elapsed();
 }
 
-/// What the kinematics pass reads.
+/// What the kinematics pass reads. The artificial viscosity (Monaghan 1992, not in the seed) is
+/// Π_ij = −α c h min(v_ij·x_ij, 0) / ((r_ij² + 0.01h²) ρ̄_ij) with ρ̄_ij = (ρ_i + ρ_j)/2, and
+/// Dv_i/Dt gains −Σ_j m_j Π_ij ∇_i W_ij; with α = 0 the sum is zero.
 struct Pairs<'a> {
     params: &'a Params,
     mass: Real,
@@ -671,30 +684,43 @@ struct Pairs<'a> {
     neighbours: &'a NeighbourList,
     x: &'a [DVec2],
     v: &'a [DVec2],
+    rho: &'a [Real],
     volume: &'a [Real],
+    /// 2αch.
+    two_alpha_c_h: Real,
+    /// 0.01h².
+    eps_h2: Real,
 }
 
 /// The kinematics pass for target i, its kernel values into `out`. Compiled also for AVX2 (chosen
 /// at run time), which packs four lanes where baseline x86-64 packs two; there is no fused
 /// multiply-add without `mul_add`, so both versions give the same numbers.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn kinematics_of(i: usize, pairs: &Pairs, out: &mut [PairKernel]) -> PairSums {
-    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, volume } = *pairs;
+fn kinematics_of<const VISCOUS: bool>(i: usize, pairs: &Pairs, out: &mut [PairKernel]) -> PairSums {
+    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, two_alpha_c_h, eps_h2 } = *pairs;
     let (kernel, periodic) = (params.kernel, params.periodic);
-    let (mut k, mut d_rho, mut r_min) = (DMat2::ZERO, 0.0, Real::INFINITY);
+    let (mut k, mut d_rho, mut r_min, mut viscous) = (DMat2::ZERO, 0.0, Real::INFINITY, DVec2::ZERO);
+    let rho_i = rho[i];
     // The kernel values of a block of pairs are computed lane by lane over fixed-size arrays,
     // which the compiler turns into packed square roots and divisions; the sums then run in pair
     // order.
     for (block, js) in out.chunks_mut(LANES).zip(neighbours.of(i).chunks(LANES)) {
-        let (mut dx, mut dy) = ([0.0; LANES], [0.0; LANES]);
+        let (mut dx, mut dy, mut rho_j) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for (n, &j) in js.iter().enumerate() {
             let d = delta(periodic, x[i], x[j as usize]);
             (dx[n], dy[n]) = (d.x, d.y);
+            if VISCOUS {
+                rho_j[n] = rho[j as usize];
+            }
         }
-        let (mut r, mut w, mut f) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let (mut r, mut w, mut f, mut q) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for n in 0..LANES {
-            r[n] = (dx[n] * dx[n] + dy[n] * dy[n]).sqrt();
+            let r2 = dx[n] * dx[n] + dy[n] * dy[n];
+            r[n] = r2.sqrt();
             (w[n], f[n]) = kernel.w_grad_factor(r[n]);
+            if VISCOUS {
+                q[n] = two_alpha_c_h / ((r2 + eps_h2) * (rho_i + rho_j[n])); // −Π_ij / min(v_ij·x_ij, 0)
+            }
         }
         for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {
             let j = j as usize;
@@ -704,12 +730,17 @@ fn kinematics_of(i: usize, pairs: &Pairs, out: &mut [PairKernel]) -> PairSums {
             let dv = v_ji * volume[j];
             k += DMat2::from_cols(dv * g.x, dv * g.y);
             d_rho -= mass * v_ji.dot(g);
+            // Receding pairs get Π_ij = 0 through min(·, 0), not a branch that would mispredict
+            // every other pair.
+            if VISCOUS {
+                viscous += g * (q[n] * (-v_ji).dot(DVec2::new(dx[n], dy[n])).min(0.0));
+            }
             if j < nf {
                 r_min = r_min.min(r[n]);
             }
         }
     }
-    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY } }
+    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous }
 }
 
 /// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle.
@@ -733,36 +764,17 @@ fn stresses(params: &Params, s: &mut Scratch) {
     );
 }
 
-/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F, into `accel`.
+/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F, into `accel`,
+/// with the artificial viscosity's sum from the kinematics pass.
 fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
     let art = &params.artificial_stress;
     let pair_factor = art
         .is_active()
         .then(|| PairFactor::new(params.pair_weight, params.kernel.w(params.spacing), art.coefficient()));
-    let h = params.kernel.h;
-    let viscosity = (params.artificial_viscosity > 0.0).then_some(ArtificialViscosity {
-        alpha_c_h: params.artificial_viscosity * params.eos.c * h,
-        eps_h2: 0.01 * h * h,
-        periodic: params.periodic,
-    });
     accel.resize(s.n_fluid, DVec2::ZERO);
     accel.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(i, a)| {
-        let stress = momentum_of(i, s, pair_factor);
-        let pairs = match viscosity {
-            Some(av) => stress + artificial_viscosity_of(i, s, av),
-            None => stress,
-        };
-        *a = pairs * mass + params.body_force;
+        *a = (momentum_of(i, s, pair_factor) + s.sums[i].viscous) * mass + params.body_force;
     });
-}
-
-/// Monaghan's (1992) artificial viscosity, not in the seed: for approaching pairs,
-/// Π_ij = −α c h (v_ij·x_ij) / ((r_ij² + 0.01h²) ρ̄_ij), and Dv_i/Dt gains −Σ_j m_j Π_ij ∇_i W_ij.
-#[derive(Clone, Copy)]
-struct ArtificialViscosity {
-    alpha_c_h: Real,
-    eps_h2: Real,
-    periodic: Option<PeriodicX>,
 }
 
 /// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij of S10 for target i; also compiled
@@ -779,24 +791,6 @@ fn momentum_of(i: usize, s: &Scratch, pair_factor: Option<PairFactor>) -> DVec2 
             m_ij += (art[i] + art[j]) * factor.of(w);
         }
         acc += m_ij * g;
-    }
-    acc
-}
-
-/// −Σ_j Π_ij ∇_i W_ij for target i (see [`ArtificialViscosity`]); a pass of its own, so that the
-/// stress pass stays as fast when the term is off.
-fn artificial_viscosity_of(i: usize, s: &Scratch, av: ArtificialViscosity) -> DVec2 {
-    let base = s.neighbours.start[i];
-    let mut acc = DVec2::ZERO;
-    for (n, &j) in s.neighbours.of(i).iter().enumerate() {
-        let j = j as usize;
-        let x_ij = delta(av.periodic, s.x[i], s.x[j]);
-        let approach = (s.v[i] - s.v[j]).dot(x_ij);
-        if approach < 0.0 {
-            let rho_ij = 0.5 * (s.rho[i] + s.rho[j]);
-            let pi_ij = -av.alpha_c_h * approach / ((x_ij.length_squared() + av.eps_h2) * rho_ij);
-            acc -= s.kern[base + n].grad_w * pi_ij;
-        }
     }
     acc
 }
