@@ -16,6 +16,12 @@ fn value(s: &Solver, name: &str) -> Real {
     drop_probes(s).get(name).expect("probe")
 }
 
+/// The middle value (the upper one of an even count).
+fn median(mut v: Vec<Real>) -> Real {
+    v.sort_by(Real::total_cmp);
+    v[v.len() / 2]
+}
+
 /// (t, width, min pair / r₀, x_min + x_max, cx) every `every` steps.
 fn history(c: &Case, every: u64) -> (Vec<[Real; 5]>, Solver) {
     let mut h = vec![];
@@ -120,14 +126,11 @@ fn artificial_stress_prevents_the_tensile_instability_of_the_ptt_drop() {
         );
         history(&c, 20)
     };
-    let median = |h: &[[Real; 5]]| {
-        let mut v: Vec<Real> = h.iter().filter(|s| (0.04..=0.1).contains(&s[0])).map(|s| s[2]).collect();
-        v.sort_by(Real::total_cmp);
-        v[v.len() / 2]
-    };
+    let late_pairs =
+        |h: &[[Real; 5]]| median(h.iter().filter(|s| (0.04..=0.1).contains(&s[0])).map(|s| s[2]).collect());
     let (with, solver) = run("principal");
     let (without, _) = run("none");
-    let (m_with, m_without) = (median(&with), median(&without));
+    let (m_with, m_without) = (late_pairs(&with), late_pairs(&without));
     assert!(m_without < 0.02, "without artificial stress the pairs did not collapse: {m_without}");
     assert!(m_with > 0.05, "with artificial stress the pairs collapsed: {m_with}");
     assert!(m_with > 10.0 * m_without, "{m_with} vs {m_without}");
@@ -181,8 +184,7 @@ fn artificial_viscosity_damps_the_acoustic_ringing_after_impact() {
             }
         })
         .expect("the drop run stays stable");
-        dev.sort_by(Real::total_cmp);
-        (dev[dev.len() / 2], falling.expect("reached t = 0.02"))
+        (median(dev), falling.expect("reached t = 0.02"))
     };
     let ((undamped, fall_0), (damped, fall_1)) = (ringing("0"), ringing("0.1"));
     assert!(damped < 0.5 * undamped, "ringing with α = 0.1: {damped}, without: {undamped}");
