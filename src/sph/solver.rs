@@ -3,7 +3,7 @@
 //! A step is a script of stages:
 //! kick v += ½Δt a → drift x += Δt v → ghosts (mirror particles) → neighbours → kernel values →
 //! kinematics: velocity gradient (S12) and continuity (S9) → ρ += Δt Dρ/Dt, τ by S11 →
-//! wall Shepard values (S13) → stresses → momentum (S10) → kick v += ½Δt a.
+//! stresses, with the wall dummies' Shepard values (S13) → momentum (S10) → kick v += ½Δt a.
 //!
 //! Density is advanced with the mid-step velocity between the two kicks, so the acoustic pair
 //! (ρ, v) is integrated like (x, v) in Störmer–Verlet: second order and neutrally stable up to the
@@ -75,6 +75,34 @@ pub struct Guard {
     pub domain: (DVec2, DVec2),
 }
 
+/// What the guard found wrong with a particle: the quantity, its value and the limit.
+type Flag = (Quantity, Real, Real);
+
+impl Guard {
+    /// The first watched quantity of one fluid particle that is out of bounds.
+    fn flag(&self, x: DVec2, v: DVec2, rho: Real, tau: DMat2, rho0: Real) -> Option<Flag> {
+        let finite = [
+            ("position", x.is_finite()),
+            ("velocity", v.is_finite()),
+            ("density", rho.is_finite()),
+            ("polymer stress", tau.is_finite()),
+        ];
+        if let Some((field, _)) = finite.iter().find(|(_, ok)| !ok) {
+            return Some((Quantity::NonFinite(field), Real::NAN, 0.0));
+        }
+        let dev = (rho / rho0 - 1.0).abs();
+        if dev > self.max_density_deviation {
+            return Some((Quantity::DensityDeviation, dev, self.max_density_deviation));
+        }
+        let (lo, hi) = self.domain;
+        if x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y {
+            let c = if x.y < lo.y || x.y > hi.y { x.y } else { x.x };
+            return Some((Quantity::LeftDomain, c, 0.0));
+        }
+        None
+    }
+}
+
 /// The evolving state: the fluid particles, and the wall dummies' polymer stress when it is
 /// integrated ([`WallStress::Constitutive`]; empty otherwise).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -93,11 +121,6 @@ impl FluidState {
 
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
-    }
-
-    /// v += dt · a.
-    fn kick(&mut self, dt: Real, accel: &[DVec2]) {
-        self.v.par_iter_mut().zip(accel).with_max_len(LEAF).for_each(|(v, a)| *v += *a * dt);
     }
 
     /// The opening half of a step, one pass: v += ½dt · a, then x += dt · v. Returns the largest
@@ -123,6 +146,30 @@ impl FluidState {
         moved.reduce(|| 0.0, Real::max)
     }
 
+    /// The closing half of a step, one pass: a = Dv/Dt from `acceleration` into `accel`, v += dt · a,
+    /// and the guard's scan of each particle as soon as it is kicked, with the smallest of the
+    /// fluid's nearest-pair distances in `sums`. Returns the lowest-numbered particle the guard
+    /// flags (whatever the thread count) and that distance.
+    fn accelerate_kick_scan(
+        &mut self,
+        dt: Real,
+        accel: &mut [DVec2],
+        acceleration: impl Fn(usize) -> DVec2 + Sync,
+        sums: &[PairSums],
+        guard: &Guard,
+        rho0: Real,
+    ) -> (Option<(usize, Flag)>, Real) {
+        let Self { x, v, rho, tau, .. } = self;
+        let kicked = v.par_iter_mut().zip(accel).zip(sums).enumerate().with_max_len(LEAF).map(
+            |(i, ((v, a), sums))| {
+                *a = acceleration(i);
+                *v += *a * dt;
+                (guard.flag(x[i], *v, rho[i], tau[i], rho0).map(|f| (i, f)), sums.nearest)
+            },
+        );
+        kicked.reduce(|| (None, Real::INFINITY), |(f, r), (g, q)| (f.or(g), r.min(q)))
+    }
+
     /// ρ += dt · Dρ/Dt (S9) and τ over dt by the midpoint rule of S11 under the step's velocity
     /// gradient, from the pair sums of the fluid and then the wall dummies (whose τ is integrated
     /// with [`WallStress::Constitutive`]).
@@ -132,20 +179,24 @@ impl FluidState {
             tau + rheology.stress_rate(k, half) * dt
         };
         let (fluid, wall) = sums.split_at(self.x.len());
-        self.rho.par_iter_mut().zip(&mut self.tau).zip(fluid).with_max_len(LEAF).for_each(
-            |((rho, tau), t)| {
-                *rho += t.drho * dt;
-                *tau = midpoint(t.k, *tau);
+        let Self { rho, tau, wall_tau, .. } = self;
+        // One parallel region for both: the dummies' share is small.
+        rayon::join(
+            || {
+                rho.par_iter_mut().zip(tau).zip(fluid).with_max_len(LEAF).for_each(|((rho, tau), t)| {
+                    *rho += t.drho * dt;
+                    *tau = midpoint(t.k, *tau);
+                })
+            },
+            || {
+                // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
+                wall_tau
+                    .par_iter_mut()
+                    .zip(wall)
+                    .filter(|(tau, t)| t.k != DMat2::ZERO || **tau != DMat2::ZERO)
+                    .for_each(|(tau, t)| *tau = Wall::without_normal_stress(midpoint(t.k, *tau)))
             },
         );
-        // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
-        self.wall_tau
-            .par_iter_mut()
-            .zip(wall)
-            .filter(|(tau, t)| t.k != DMat2::ZERO || **tau != DMat2::ZERO)
-            .for_each(|(tau, t)| {
-                *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
-            });
     }
 }
 
@@ -211,24 +262,21 @@ pub struct StageTimings {
     pub neighbours: Duration,
     /// Kernel values of every pair with the velocity gradient (S12) and continuity (S9).
     pub kinematics: Duration,
-    pub walls: Duration,
-    /// Stresses and momentum (S10).
+    /// Stresses (with the wall dummies' values, S13) and momentum (S10).
     pub forces: Duration,
+    /// The kicks and the drift, ρ and τ (S9, S11), and the divergence guard's scan of every
+    /// particle, which shares the closing kick's pass.
     pub integrate: Duration,
-    /// The divergence guard's scan of every particle after a step.
-    pub checks: Duration,
 }
 
 impl StageTimings {
-    pub fn stages(&self) -> [(&'static str, Duration); 7] {
+    pub fn stages(&self) -> [(&'static str, Duration); 5] {
         [
             ("ghosts", self.ghosts),
             ("neighbours", self.neighbours),
             ("kinematics", self.kinematics),
-            ("walls", self.walls),
             ("forces", self.forces),
             ("integrate", self.integrate),
-            ("checks", self.checks),
         ]
     }
 }
@@ -240,11 +288,9 @@ struct Scratch {
     n_wall: usize,
     x: Vec<DVec2>,
     v: Vec<DVec2>,
+    /// ρ and m/ρ of every particle at the start of the step (the kinematics pass reads them).
     rho: Vec<Real>,
-    p: Vec<Real>,
-    /// m/ρ of every particle.
     volume: Vec<Real>,
-    tau: Vec<DMat2>,
     /// σ/ρ² of every particle (the pair term of S10).
     sigma_rho2: Vec<DMat2>,
     art: Vec<DMat2>,
@@ -314,7 +360,8 @@ impl Solver {
         let Self { params, mass, state, scratch, timings, accel, .. } = &mut solver;
         locate(params, *mass, state, scratch, timings, true);
         kinematics(params, *mass, scratch, timings);
-        forces(params, *mass, state, scratch, timings, accel);
+        stresses(params, *mass, state, scratch);
+        (0..state.len()).into_par_iter().map(acceleration(params, *mass, scratch)).collect_into_vec(accel);
         solver.min_pair = min_fluid_pair(&solver.scratch) / solver.params.spacing;
         solver.timings = StageTimings::default();
         solver
@@ -375,17 +422,28 @@ impl Solver {
         let t0 = Instant::now();
         state.advance_material(dt, &params.rheology, &scratch.sums);
         timings.integrate += t0.elapsed();
-        forces(params, *mass, state, scratch, timings, accel);
         let t0 = Instant::now();
-        state.kick(0.5 * dt, accel);
-        *min_pair = min_fluid_pair(scratch) / params.spacing;
-        timings.integrate += t0.elapsed();
+        stresses(params, *mass, state, scratch);
+        let (guard, rho0, nearest) = (&params.guard, params.eos.rho0, &scratch.sums[..scratch.n_fluid]);
+        let acceleration = acceleration(params, *mass, scratch);
+        let (flagged, nearest) =
+            state.accelerate_kick_scan(0.5 * dt, accel, acceleration, nearest, guard, rho0);
+        *min_pair = nearest / params.spacing;
+        timings.forces += t0.elapsed();
         self.time += dt;
         self.step += 1;
-        let t0 = Instant::now();
-        let checked = self.check();
-        self.timings.checks += t0.elapsed();
-        checked
+        let fail = |particle, (quantity, value, limit)| {
+            Err(Divergence { step: self.step, time: self.time, particle, quantity, value, limit })
+        };
+        if let Some((i, flag)) = flagged {
+            return fail(i, flag);
+        }
+        let g = &self.params.guard;
+        if self.min_pair < g.min_pair_distance {
+            let i = closest_pair_particle(&self.scratch);
+            return fail(i, (Quantity::Clustering, self.min_pair, g.min_pair_distance));
+        }
+        Ok(())
     }
 
     /// Health indicators of the current state.
@@ -398,47 +456,6 @@ impl Solver {
             max_tau: s.tau.iter().fold(0.0, |a, t| a.max(max_abs(*t))),
             max_speed: s.v.iter().fold(0.0, |a, v| a.max(v.length())),
         }
-    }
-
-    /// Stops the run when a watched quantity leaves its bounds (the lowest-numbered particle is
-    /// named, whatever the thread count).
-    fn check(&self) -> Result<(), Divergence> {
-        let g = &self.params.guard;
-        let rho0 = self.params.eos.rho0;
-        let s = &self.state;
-        let (lo, hi) = g.domain;
-        let problem = |i: usize| {
-            let finite = [
-                ("position", s.x[i].is_finite()),
-                ("velocity", s.v[i].is_finite()),
-                ("density", s.rho[i].is_finite()),
-                ("polymer stress", s.tau[i].is_finite()),
-            ];
-            if let Some((field, _)) = finite.iter().find(|(_, ok)| !ok) {
-                return Some((Quantity::NonFinite(field), Real::NAN, 0.0));
-            }
-            let dev = (s.rho[i] / rho0 - 1.0).abs();
-            if dev > g.max_density_deviation {
-                return Some((Quantity::DensityDeviation, dev, g.max_density_deviation));
-            }
-            let x = s.x[i];
-            if x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y {
-                let c = if x.y < lo.y || x.y > hi.y { x.y } else { x.x };
-                return Some((Quantity::LeftDomain, c, 0.0));
-            }
-            None
-        };
-        let fail = |particle, (quantity, value, limit)| {
-            Err(Divergence { step: self.step, time: self.time, particle, quantity, value, limit })
-        };
-        if let Some((i, what)) = (0..s.len()).into_par_iter().find_map_first(|i| problem(i).map(|q| (i, q))) {
-            return fail(i, what);
-        }
-        if self.min_pair < g.min_pair_distance {
-            let i = closest_pair_particle(&self.scratch);
-            return fail(i, (Quantity::Clustering, self.min_pair, g.min_pair_distance));
-        }
-        Ok(())
     }
 }
 
@@ -492,25 +509,6 @@ fn locate(
     let t2 = Instant::now();
     timings.ghosts += t1 - t0;
     timings.neighbours += t2 - t1;
-}
-
-/// The fluid's accelerations (S10) from the current ρ and τ and the located kinematics.
-fn forces(
-    params: &Params,
-    mass: Real,
-    state: &FluidState,
-    s: &mut Scratch,
-    timings: &mut StageTimings,
-    accel: &mut Vec<DVec2>,
-) {
-    let t0 = Instant::now();
-    assemble_stress(params, mass, state, s);
-    wall_values(params, state, s);
-    let t1 = Instant::now();
-    stresses(params, s);
-    momentum(params, mass, s, accel);
-    timings.walls += t1 - t0;
-    timings.forces += t1.elapsed();
 }
 
 /// Where particle n of the all-particle arrays comes from: the fluid first, then the dummies of
@@ -593,58 +591,6 @@ fn assemble_motion(params: &Params, mass: Real, state: &FluidState, s: &mut Scra
     });
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
-}
-
-/// Lays out the material state the forces need, after ρ and τ have advanced: ρ and m/ρ as in
-/// [`assemble_motion`], τ (the fluid's, the source's on a mirror, zero on the dummies, whose p and τ
-/// follow in [`wall_values`]) and p = p(ρ).
-fn assemble_stress(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
-    let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
-    s.tau.resize(s.x.len(), DMat2::ZERO);
-    s.p.resize(s.x.len(), 0.0);
-    let all = s.rho.par_iter_mut().zip(&mut s.volume).zip(&mut s.tau).zip(&mut s.p).enumerate();
-    all.with_max_len(LEAF).for_each(|(n, (((rho, volume), tau), p))| {
-        *rho = layout.density(n, state, params.eos.rho0);
-        *volume = mass / *rho;
-        *tau = match layout.origin(n) {
-            Origin::Fluid(i) | Origin::Mirror(i, _) => state.tau[i],
-            Origin::Wall(..) => DMat2::ZERO,
-        };
-        *p = params.eos.pressure(*rho);
-    });
-}
-
-/// S13: wall dummies take p (and, with [`WallStress::Shepard`], τ) as Shepard averages over their
-/// fluid neighbours, A_w = Σ_j (m_j/ρ_j) A_j W_wj / Σ_j (m_j/ρ_j) W_wj; the wall-normal normal
-/// stress is zero. With [`WallStress::Constitutive`] τ_w is the integrated state.
-fn wall_values(params: &Params, state: &FluidState, s: &mut Scratch) {
-    let (nf, nw) = (s.n_fluid, s.n_wall);
-    let (p_fluid, p_wall) = s.p.split_at_mut(nf);
-    let (tau_fluid, tau_wall) = s.tau.split_at_mut(nf);
-    let (neighbours, kern, volume) = (&s.neighbours, &s.kern, &s.volume);
-    p_wall[..nw].par_iter_mut().zip(&mut tau_wall[..nw]).enumerate().with_max_len(LEAF).for_each(
-        |(w, (p_w, tau_w))| {
-            let i = nf + w;
-            let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
-            let base = neighbours.start[i];
-            for (k, &j) in neighbours.of(i).iter().enumerate() {
-                let j = j as usize;
-                if j < nf {
-                    let vw = volume[j] * kern[base + k].w;
-                    den += vw;
-                    p += vw * p_fluid[j];
-                    tau += tau_fluid[j] * vw;
-                }
-            }
-            let tau = match params.wall_stress {
-                WallStress::Constitutive => state.wall_tau[w],
-                WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
-                WallStress::Shepard => DMat2::ZERO,
-            };
-            *p_w = if den > 0.0 { p / den } else { params.eos.p_b };
-            *tau_w = Wall::without_normal_stress(tau);
-        },
-    );
 }
 
 /// Pairs per block of the kinematics pass.
@@ -743,38 +689,62 @@ fn kinematics_of<const VISCOUS: bool>(i: usize, pairs: &Pairs, out: &mut [PairKe
     PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous }
 }
 
-/// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle.
-fn stresses(params: &Params, s: &mut Scratch) {
-    let eta_s = params.rheology.eta_s;
+/// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle, from ρ and τ
+/// after they have advanced: the fluid's, the source's on a mirror, and on a wall dummy ρ₀ with p
+/// (and, with [`WallStress::Shepard`], τ) as Shepard averages over its fluid neighbours (S13):
+/// A_w = Σ_j (m_j/ρ_j) A_j W_wj / Σ_j (m_j/ρ_j) W_wj, the wall-normal normal stress zero.
+fn stresses(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+    let (eta_s, eos) = (params.rheology.eta_s, params.eos);
     let art = params.artificial_stress;
     let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
-    let (p, tau, rho, sums) = (&s.p, &s.tau, &s.rho, &s.sums);
+    let (neighbours, kern, sums) = (&s.neighbours, &s.kern, &s.sums);
+    let wall_values = |n: usize, w: usize| {
+        let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
+        let base = neighbours.start[n];
+        for (k, &j) in neighbours.of(n).iter().enumerate() {
+            let j = j as usize;
+            if j < layout.n_fluid {
+                let vw = mass / state.rho[j] * kern[base + k].w;
+                den += vw;
+                p += vw * eos.pressure(state.rho[j]);
+                tau += state.tau[j] * vw;
+            }
+        }
+        let tau = match params.wall_stress {
+            WallStress::Constitutive => state.wall_tau[w],
+            WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
+            WallStress::Shepard => DMat2::ZERO,
+        };
+        (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
+    };
     s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().with_max_len(LEAF).for_each(
-        |(i, (sigma_rho2, r))| {
-            let k = layout.velocity_gradient(i, sums);
-            let sigma = DMat2::IDENTITY * -p[i] + (k + k.transpose()) * eta_s + tau[i];
+        |(n, (sigma_rho2, r))| {
+            let rho = layout.density(n, state, eos.rho0);
+            let (p, tau) = match layout.origin(n) {
+                Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
+                Origin::Wall(..) => wall_values(n, n - layout.n_fluid),
+            };
+            let k = layout.velocity_gradient(n, sums);
+            let sigma = DMat2::IDENTITY * -p + (k + k.transpose()) * eta_s + tau;
             if sigma == DMat2::ZERO {
                 // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
                 (*sigma_rho2, *r) = (DMat2::ZERO, DMat2::ZERO);
                 return;
             }
-            *sigma_rho2 = sigma * (1.0 / (rho[i] * rho[i]));
-            *r = art.tensor(sigma, p[i], rho[i]);
+            *sigma_rho2 = sigma * (1.0 / (rho * rho));
+            *r = art.tensor(sigma, p, rho);
         },
     );
 }
 
-/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F, into `accel`,
-/// with the artificial viscosity's sum from the kinematics pass.
-fn momentum(params: &Params, mass: Real, s: &Scratch, accel: &mut Vec<DVec2>) {
+/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F of fluid particle
+/// i, with the artificial viscosity's sum from the kinematics pass.
+fn acceleration<'a>(params: &'a Params, mass: Real, s: &'a Scratch) -> impl Fn(usize) -> DVec2 + Sync + 'a {
     let art = &params.artificial_stress;
     let pair_factor = art
         .is_active()
         .then(|| PairFactor::new(params.pair_weight, params.kernel.w(params.spacing), art.coefficient()));
-    accel.resize(s.n_fluid, DVec2::ZERO);
-    accel.par_iter_mut().enumerate().with_max_len(LEAF).for_each(|(i, a)| {
-        *a = (momentum_of(i, s, pair_factor) + s.sums[i].viscous) * mass + params.body_force;
-    });
+    move |i| (momentum_of(i, s, pair_factor) + s.sums[i].viscous) * mass + params.body_force
 }
 
 /// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij of S10 for target i; also compiled
