@@ -26,13 +26,20 @@ pub const CASES: [BenchCase; 3] = [
         steps: 60,
     },
     // The paper drop at impact: free fall is uniform motion of a stress-free drop, so starting it
-    // 0.6 mm above the plate at the impact speed gives the state with which it reaches the plate
-    // (t = 0.0265 s of the full run); the 200 steps (0.7 ms) then include the wall, its mirrors
-    // and the first spreading, which is what a drop run spends its time on.
+    // 0.6 mm above the plate with the free-fall speed there (t = 0.0260671 s of the full run) gives
+    // the state with which it reaches the plate; Re and We are scaled with that speed and c is
+    // the full run's, so η, λ₁ and Δt are the paper case's. The 200 steps (0.7 ms) then include
+    // the wall, its mirrors and the first spreading, which is what a drop run spends its time on.
     BenchCase {
         name: "drop-ptt",
         file: "cases/drop_ptt.toml",
-        overrides: &["drop.centre=[0.0, 0.0106]", "drop.velocity=[0.0, -1.26]"],
+        overrides: &[
+            "drop.centre=[0.0, 0.0106]",
+            "drop.velocity=[0.0, -1.255718]",
+            "model.re=6.278591",
+            "model.we=1.255718",
+            "fluid.sound_speed=12.603968",
+        ],
         steps: 200,
     },
 ];
@@ -47,14 +54,18 @@ pub struct BenchResult {
     /// Peak heap added while the solver was built and run, per fluid particle [bytes]; the
     /// solver's whole working memory (state, walls, mirrors, neighbour lists, pair kernels).
     pub peak_heap_bytes_per_particle: Real,
+    /// Median over the repeats of this rate over the 1-thread rate of the same repeat (for
+    /// more than one thread).
+    pub speedup: Option<Real>,
 }
 
 impl BenchResult {
     /// `case=NAME particles=N threads=T particle_steps_per_s=X ...`
     pub fn line(&self, name: &str) -> String {
+        let speedup = self.speedup.map_or(String::new(), |s| format!(" speedup={s:.3}"));
         format!(
             "case={name} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} \
-             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={:.0}",
+             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={:.0}{speedup}",
             self.particles,
             self.threads,
             self.particle_steps_per_s,
@@ -69,43 +80,76 @@ impl BenchResult {
 /// buffer for the first time (page faults, which do not share between threads).
 const WARM_UP_STEPS: u64 = 5;
 
-/// Runs `case` for its steps `repeats` times in a pool of `threads` and keeps the median rate.
-pub fn measure(c: &BenchCase, threads: usize, repeats: usize) -> anyhow::Result<BenchResult> {
+/// The thread counts measured.
+const THREADS: [usize; 2] = [1, 2];
+
+/// One timed run of a case: rate, particles, neighbours, wall time per simulated ms, peak heap.
+struct Run {
+    rate: Real,
+    particles: usize,
+    neighbours: Real,
+    wall_per_sim_ms: Real,
+    peak: Real,
+}
+
+fn run_once(case: &Case, steps: u64) -> anyhow::Result<Run> {
+    let baseline = memory::reset_peak();
+    let mut solver = scenario::build(case);
+    for _ in 0..WARM_UP_STEPS {
+        solver.advance()?;
+    }
+    let start = Instant::now();
+    for _ in 0..steps {
+        solver.advance()?;
+    }
+    let secs = start.elapsed().as_secs_f64();
+    let n = solver.n_fluid();
+    Ok(Run {
+        rate: n as Real * steps as Real / secs,
+        particles: n,
+        neighbours: solver.mean_neighbours(),
+        wall_per_sim_ms: secs / (steps as Real * solver.params.dt * 1e3),
+        peak: memory::peak().saturating_sub(baseline) as Real / n as Real,
+    })
+}
+
+fn median(mut values: Vec<Real>) -> Real {
+    values.sort_by(Real::total_cmp);
+    values[values.len() / 2]
+}
+
+/// Runs `case` for its steps `repeats` times with each thread count of [`THREADS`], the counts
+/// taking turns within each repeat so that a slow spell of a shared machine falls on all of them;
+/// keeps the median rate of each count and the median of the per-repeat speed-ups.
+pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>> {
     let overrides: Vec<String> = c.overrides.iter().map(|s| s.to_string()).collect();
     let case = Case::load(std::path::Path::new(c.file), &overrides)?;
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-    pool.install(|| {
-        let mut rates = Vec::new();
-        let mut last = None;
-        for _ in 0..repeats.max(1) {
-            let baseline = memory::reset_peak();
-            let mut solver = scenario::build(&case);
-            for _ in 0..WARM_UP_STEPS {
-                solver.advance()?;
-            }
-            let start = Instant::now();
-            for _ in 0..c.steps {
-                solver.advance()?;
-            }
-            let secs = start.elapsed().as_secs_f64();
-            let n = solver.n_fluid();
-            let peak = memory::peak().saturating_sub(baseline) as Real / n as Real;
-            rates.push(n as Real * c.steps as Real / secs);
-            last =
-                Some((n, solver.mean_neighbours(), secs / (c.steps as Real * solver.params.dt * 1e3), peak));
+    let pools = THREADS.map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build());
+    let mut runs: Vec<Vec<Run>> = THREADS.iter().map(|_| Vec::new()).collect();
+    for _ in 0..repeats.max(1) {
+        for (pool, runs) in pools.iter().zip(&mut runs) {
+            let pool = pool.as_ref().map_err(|e| anyhow::anyhow!("thread pool: {e}"))?;
+            runs.push(pool.install(|| run_once(&case, c.steps))?);
         }
-        rates.sort_by(Real::total_cmp);
-        let (particles, neighbours, wall_per_sim_ms, peak_heap_bytes_per_particle) =
-            last.ok_or_else(|| anyhow::anyhow!("no repeat ran"))?;
-        Ok(BenchResult {
-            particles,
-            neighbours,
-            threads,
-            particle_steps_per_s: rates[rates.len() / 2],
-            wall_per_sim_ms,
-            peak_heap_bytes_per_particle,
+    }
+    let serial: Vec<Real> = runs[0].iter().map(|r| r.rate).collect();
+    Ok(THREADS
+        .iter()
+        .zip(&runs)
+        .map(|(&threads, runs)| {
+            let last = &runs[runs.len() - 1];
+            let ratios = runs.iter().zip(&serial).map(|(r, s)| r.rate / s).collect();
+            BenchResult {
+                particles: last.particles,
+                neighbours: last.neighbours,
+                threads,
+                particle_steps_per_s: median(runs.iter().map(|r| r.rate).collect()),
+                wall_per_sim_ms: last.wall_per_sim_ms,
+                peak_heap_bytes_per_particle: last.peak,
+                speedup: (threads > 1).then(|| median(ratios)),
+            }
         })
-    })
+        .collect())
 }
 
 /// The render line and every case with 1 and 2 threads whose name contains `only`, one line each.
@@ -115,8 +159,8 @@ pub fn report(only: Option<&str>, repeats: usize, mut line: impl FnMut(String)) 
         line(format!("case=render-drop-ptt particles={n} frame=1280x720 seconds_per_frame={s:.4}"));
     }
     for case in CASES.iter().filter(|c| only.is_none_or(|o| c.name.contains(o))) {
-        for threads in [1, 2] {
-            let r = measure(case, threads, repeats).map_err(|e| e.context(format!("bench {}", case.name)))?;
+        let results = measure(case, repeats).map_err(|e| e.context(format!("bench {}", case.name)))?;
+        for r in results {
             line(r.line(case.name));
         }
     }
@@ -184,7 +228,7 @@ pub fn render_seconds(repeats: usize) -> anyhow::Result<(usize, Real)> {
     let solver = scenario::build(&case);
     let snapshot = crate::render::Snapshot::of(&solver, &case);
     let settings = crate::render::FrameSettings::default();
-    let mut times: Vec<Real> = (0..repeats.max(1))
+    let times = (0..repeats.max(1))
         .map(|_| {
             let start = Instant::now();
             let img = crate::render::render(&snapshot, &settings);
@@ -192,8 +236,7 @@ pub fn render_seconds(repeats: usize) -> anyhow::Result<(usize, Real)> {
             start.elapsed().as_secs_f64()
         })
         .collect();
-    times.sort_by(Real::total_cmp);
-    Ok((solver.n_fluid(), times[times.len() / 2]))
+    Ok((solver.n_fluid(), median(times)))
 }
 
 /// One soak report of the seed channel.
@@ -247,4 +290,37 @@ pub fn soak(steps: u64, every: u64, mut report: impl FnMut(&SoakReport)) -> anyh
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    /// The drop bench must run the paper drop, not a faster or more viscous one: the free fall of
+    /// the full case brings the drop to the bench's start with the bench's speed, and η, λ₁, c and
+    /// Δt agree to the digits given.
+    #[test]
+    fn the_drop_bench_starts_the_paper_drop_in_its_free_fall_state() {
+        let bench = CASES.iter().find(|c| c.name == "drop-ptt").unwrap();
+        let overrides: Vec<String> = bench.overrides.iter().map(|s| s.to_string()).collect();
+        let at_impact = Case::load(Path::new(bench.file), &overrides).unwrap();
+        let full = Case::load(Path::new(bench.file), &[]).unwrap();
+        let (d0, d1) = (full.drop.clone().unwrap(), at_impact.drop.clone().unwrap());
+        let g = d0.gravity.abs();
+        // Time of the free fall from the release height to the bench's start, and the speed there.
+        let (v0, fall) = (-d0.velocity[1], d0.centre[1] - d1.centre[1]);
+        let t0 = ((v0 * v0 + 2.0 * g * fall).sqrt() - v0) / g;
+        let close = |a: Real, b: Real| (a / b - 1.0).abs() < 1e-6;
+        assert!(close(-d1.velocity[1], v0 + g * t0), "speed {} against {}", -d1.velocity[1], v0 + g * t0);
+        let (p0, p1) = (full.physics(), at_impact.physics());
+        for (what, a, b) in [
+            ("eta", p1.eta, p0.eta),
+            ("lambda", p1.lambda, p0.lambda),
+            ("c", p1.sound_speed, p0.sound_speed),
+            ("dt", at_impact.dt(), full.dt()),
+        ] {
+            assert!(close(a, b), "{what}: bench {a} against the paper drop's {b}");
+        }
+    }
 }

@@ -222,3 +222,22 @@ fn a_tiny_sweep_writes_standalone_runs_and_a_combined_csv() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("model.beta") && !bad.exists(), "{}", stderr(&o));
 }
+
+/// `ptt-sph bench` prints the lines scripts read: `case=NAME particles=N threads=T
+/// particle_steps_per_s=X` first, for 1 and 2 threads, and the 2-thread line's speed-up.
+#[test]
+fn bench_prints_one_line_per_case_and_thread_count() {
+    let out =
+        bin().args(["bench", "--only", "channel-seed", "--repeats", "1"]).output().expect("binary runs");
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let lines: Vec<&str> = text.lines().filter(|l| l.starts_with("case=")).collect();
+    assert_eq!(lines.len(), 2, "{text}");
+    for (line, threads) in lines.iter().zip([1, 2]) {
+        let fields: Vec<&str> = line.split(' ').collect();
+        assert_eq!(fields[..3], ["case=channel-seed", "particles=490", &format!("threads={threads}")[..]]);
+        let rate: f64 = fields[3].strip_prefix("particle_steps_per_s=").expect(line).parse().expect(line);
+        assert!(rate > 0.0, "{line}");
+        assert_eq!(line.contains(" speedup="), threads == 2, "{line}");
+    }
+}
