@@ -83,12 +83,12 @@ const WARM_UP_STEPS: u64 = 5;
 /// The thread counts measured.
 const THREADS: [usize; 2] = [1, 2];
 
-/// One timed run of a case: rate, particles, neighbours, wall time per simulated ms, peak heap.
+/// One timed run of a case: rate, particles, neighbours, simulated time per step, peak heap.
 struct Run {
     rate: Real,
     particles: usize,
     neighbours: Real,
-    wall_per_sim_ms: Real,
+    sim_ms_per_step: Real,
     peak: Real,
 }
 
@@ -108,7 +108,7 @@ fn run_once(case: &Case, steps: u64) -> anyhow::Result<Run> {
         rate: n as Real * steps as Real / secs,
         particles: n,
         neighbours: solver.mean_neighbours(),
-        wall_per_sim_ms: secs / (steps as Real * solver.params.dt * 1e3),
+        sim_ms_per_step: solver.params.dt * 1e3,
         peak: memory::peak().saturating_sub(baseline) as Real / n as Real,
     })
 }
@@ -139,12 +139,14 @@ pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>
         .map(|(&threads, runs)| {
             let last = &runs[runs.len() - 1];
             let ratios = runs.iter().zip(&serial).map(|(r, s)| r.rate / s).collect();
+            let rate = median(runs.iter().map(|r| r.rate).collect());
             BenchResult {
                 particles: last.particles,
                 neighbours: last.neighbours,
                 threads,
-                particle_steps_per_s: median(runs.iter().map(|r| r.rate).collect()),
-                wall_per_sim_ms: last.wall_per_sim_ms,
+                particle_steps_per_s: rate,
+                // From the median rate, as particle_steps_per_s is, not from one repeat.
+                wall_per_sim_ms: last.particles as Real / (rate * last.sim_ms_per_step),
                 peak_heap_bytes_per_particle: last.peak,
                 speedup: (threads > 1).then(|| median(ratios)),
             }

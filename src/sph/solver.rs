@@ -262,10 +262,10 @@ pub struct StageTimings {
     pub neighbours: Duration,
     /// Kernel values of every pair with the velocity gradient (S12) and continuity (S9).
     pub kinematics: Duration,
-    /// Stresses (with the wall dummies' values, S13) and momentum (S10).
+    /// Stresses (with the wall dummies' values, S13), then momentum (S10) in one pass with the
+    /// closing kick and the divergence guard's scan of every particle.
     pub forces: Duration,
-    /// The kicks and the drift, ρ and τ (S9, S11), and the divergence guard's scan of every
-    /// particle, which shares the closing kick's pass.
+    /// The opening kick and the drift, ρ and τ (S9, S11).
     pub integrate: Duration,
 }
 
