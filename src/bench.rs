@@ -25,23 +25,10 @@ pub const CASES: [BenchCase; 3] = [
         overrides: &["channel.length=0.4", "discretisation.spacing=0.0025"],
         steps: 60,
     },
-    // The paper drop at impact: free fall is uniform motion of a stress-free drop, so starting it
-    // 0.6 mm above the plate with the free-fall speed there (t = 0.0260671 s of the full run) gives
-    // the state with which it reaches the plate; Re and We are scaled with that speed and c is
-    // the full run's, so η, λ₁ and Δt are the paper case's. The 200 steps (0.7 ms) then include
-    // the wall, its mirrors and the first spreading, which is what a drop run spends its time on.
-    BenchCase {
-        name: "drop-ptt",
-        file: "cases/drop_ptt.toml",
-        overrides: &[
-            "drop.centre=[0.0, 0.0106]",
-            "drop.velocity=[0.0, -1.255718]",
-            "model.re=6.278591",
-            "model.we=1.255718",
-            "fluid.sound_speed=12.603968",
-        ],
-        steps: 200,
-    },
+    // The paper drop from 0.6 mm above the plate in its free-fall state (case file), so that the
+    // 200 steps (0.7 ms) include the wall, its mirrors and the first spreading, which is what a
+    // drop run spends its time on.
+    BenchCase { name: "drop-ptt", file: "cases/drop_ptt_impact.toml", overrides: &[], steps: 200 },
 ];
 
 /// One measurement.
@@ -300,14 +287,13 @@ mod tests {
     use std::path::Path;
 
     /// The drop bench must run the paper drop, not a faster or more viscous one: the free fall of
-    /// the full case brings the drop to the bench's start with the bench's speed, and η, λ₁, c and
-    /// Δt agree to the digits given.
+    /// the full case brings the drop to the bench's start with the bench's speed, η, λ₁, c and Δt
+    /// agree to the digits given, and every other value of the two case files is the same.
     #[test]
     fn the_drop_bench_starts_the_paper_drop_in_its_free_fall_state() {
         let bench = CASES.iter().find(|c| c.name == "drop-ptt").unwrap();
-        let overrides: Vec<String> = bench.overrides.iter().map(|s| s.to_string()).collect();
-        let at_impact = Case::load(Path::new(bench.file), &overrides).unwrap();
-        let full = Case::load(Path::new(bench.file), &[]).unwrap();
+        let at_impact = Case::load(Path::new(bench.file), &[]).unwrap();
+        let full = Case::load(Path::new("cases/drop_ptt.toml"), &[]).unwrap();
         let (d0, d1) = (full.drop.clone().unwrap(), at_impact.drop.clone().unwrap());
         let g = d0.gravity.abs();
         // Time of the free fall from the release height to the bench's start, and the speed there.
@@ -315,6 +301,7 @@ mod tests {
         let t0 = ((v0 * v0 + 2.0 * g * fall).sqrt() - v0) / g;
         let close = |a: Real, b: Real| (a / b - 1.0).abs() < 1e-6;
         assert!(close(-d1.velocity[1], v0 + g * t0), "speed {} against {}", -d1.velocity[1], v0 + g * t0);
+        assert!(close(at_impact.time.end + t0, full.time.end), "end {} + {t0}", at_impact.time.end);
         let (p0, p1) = (full.physics(), at_impact.physics());
         for (what, a, b) in [
             ("eta", p1.eta, p0.eta),
@@ -324,5 +311,13 @@ mod tests {
         ] {
             assert!(close(a, b), "{what}: bench {a} against the paper drop's {b}");
         }
+        let mut same = full.clone();
+        same.name.clone_from(&at_impact.name);
+        same.description.clone_from(&at_impact.description);
+        same.drop = Some(d1);
+        (same.model.re, same.model.we) = (at_impact.model.re, at_impact.model.we);
+        same.fluid.sound_speed = at_impact.fluid.sound_speed;
+        same.time.end = at_impact.time.end;
+        assert_eq!(same, at_impact, "the two drop cases differ in more than the start");
     }
 }
