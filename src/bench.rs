@@ -141,8 +141,49 @@ pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>
         .collect())
 }
 
-/// The render line and every case with 1 and 2 threads whose name contains `only`, one line each.
+/// The machine's own limit on the 2-thread speed-up: independent arithmetic on each thread (square
+/// roots and divisions, as in the pair loops, with no shared data and no synchronisation), run on 1
+/// and 2 threads in turn; the median over `repeats` of 2 · t(1 thread) / t(2 threads, twice the work).
+/// On a shared virtual machine this is below 2, and it is what the cases' speed-ups compare with.
+pub fn parallel_ceiling(repeats: usize) -> anyhow::Result<Real> {
+    fn spin(seed: Real) -> Real {
+        let mut a: [Real; 8] = std::array::from_fn(|k| seed + k as Real);
+        for _ in 0..4_000_000 {
+            for x in &mut a {
+                *x = (*x + 1.5).sqrt() + 1.0 / (*x + 2.0);
+            }
+        }
+        a.iter().sum()
+    }
+    let pools = THREADS.map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build());
+    let [one, two] = pools.each_ref().map(|p| p.as_ref().map_err(|e| anyhow::anyhow!("thread pool: {e}")));
+    let (one, two) = (one?, two?);
+    let timed = |f: &dyn Fn()| {
+        let start = Instant::now();
+        f();
+        start.elapsed().as_secs_f64()
+    };
+    let ratios = (0..repeats.max(1))
+        .map(|_| {
+            let t1 = timed(&|| {
+                std::hint::black_box(one.install(|| spin(std::hint::black_box(0.5))));
+            });
+            let t2 = timed(&|| {
+                std::hint::black_box(two.install(|| rayon::join(|| spin(0.5), || spin(1.5))));
+            });
+            2.0 * t1 / t2
+        })
+        .collect();
+    Ok(median(ratios))
+}
+
+/// The render line, the machine's ceiling and every case with 1 and 2 threads whose name contains
+/// `only`, one line each.
 pub fn report(only: Option<&str>, repeats: usize, mut line: impl FnMut(String)) -> anyhow::Result<()> {
+    if only.is_none_or(|o| "ceiling".contains(o)) {
+        let ceiling = parallel_ceiling(5 * repeats.max(1))?;
+        line(format!("case=ceiling threads={} speedup={ceiling:.3}", THREADS[1]));
+    }
     if only.is_none_or(|o| "render".contains(o)) {
         let (n, s) = render_seconds(5 * repeats.max(1))?;
         line(format!("case=render-drop-ptt particles={n} frame=1280x720 seconds_per_frame={s:.4}"));

@@ -66,7 +66,8 @@ struct Cli {
 enum Command {
     /// Particle-steps per second of the benchmark cases, with 1 and 2 threads.
     Bench {
-        /// Only the cases whose name contains this (render, channel-seed, channel-newtonian, drop-ptt).
+        /// Only the cases whose name contains this (ceiling, render, channel-seed, channel-newtonian,
+        /// drop-ptt).
         #[arg(long)]
         only: Option<String>,
         /// Repeats per measurement (the median is printed).

@@ -240,4 +240,9 @@ fn bench_prints_one_line_per_case_and_thread_count() {
         assert!(rate > 0.0, "{line}");
         assert_eq!(line.contains(" speedup="), threads == 2, "{line}");
     }
+    let out = bin().args(["bench", "--only", "ceiling", "--repeats", "1"]).output().expect("binary runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let ceiling: f64 =
+        text.trim().strip_prefix("case=ceiling threads=2 speedup=").expect(&text).parse().expect(&text);
+    assert!(ceiling > 0.0, "{text}");
 }
