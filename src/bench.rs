@@ -70,6 +70,12 @@ const WARM_UP_STEPS: u64 = 5;
 /// The thread counts measured.
 const THREADS: [usize; 2] = [1, 2];
 
+/// A thread pool of each count of [`THREADS`].
+fn pools() -> anyhow::Result<[rayon::ThreadPool; 2]> {
+    let [one, two] = THREADS.map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build());
+    Ok([one?, two?])
+}
+
 /// One timed run of a case: rate, particles, neighbours, simulated time per step, peak heap.
 struct Run {
     rate: Real,
@@ -111,11 +117,10 @@ fn median(mut values: Vec<Real>) -> Real {
 pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>> {
     let overrides: Vec<String> = c.overrides.iter().map(|s| s.to_string()).collect();
     let case = Case::load(std::path::Path::new(c.file), &overrides)?;
-    let pools = THREADS.map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build());
+    let pools = pools()?;
     let mut runs: Vec<Vec<Run>> = THREADS.iter().map(|_| Vec::new()).collect();
     for _ in 0..repeats.max(1) {
         for (pool, runs) in pools.iter().zip(&mut runs) {
-            let pool = pool.as_ref().map_err(|e| anyhow::anyhow!("thread pool: {e}"))?;
             runs.push(pool.install(|| run_once(&case, c.steps))?);
         }
     }
@@ -155,9 +160,7 @@ pub fn parallel_ceiling(repeats: usize) -> anyhow::Result<Real> {
         }
         a.iter().sum()
     }
-    let pools = THREADS.map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build());
-    let [one, two] = pools.each_ref().map(|p| p.as_ref().map_err(|e| anyhow::anyhow!("thread pool: {e}")));
-    let (one, two) = (one?, two?);
+    let [one, two] = pools()?;
     let timed = |f: &dyn Fn()| {
         let start = Instant::now();
         f();
