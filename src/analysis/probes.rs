@@ -3,6 +3,7 @@
 use super::analytical::{Channel, LineReference};
 use crate::case::{Case, Geometry};
 use crate::sph::neighbours::NeighbourList;
+use crate::sph::team::Team;
 use crate::sph::{Constitutive, Real, Rheology, Solver};
 use glam::{DMat2, DVec2};
 
@@ -193,7 +194,7 @@ pub fn drop_probes(solver: &Solver) -> ProbeRow {
 /// holding the lowest index). Particles shed from a drop's rim leave this set.
 pub fn largest_cluster(x: &[DVec2], radius: Real) -> Vec<bool> {
     let mut list = NeighbourList::default();
-    list.build(x, x.len(), radius, None, 0..0);
+    Team::scope(|team| list.build(team, x, x.len(), radius, None, 0..0));
     let mut root: Vec<usize> = (0..x.len()).collect();
     fn find(root: &mut [usize], mut i: usize) -> usize {
         while root[i] != i {

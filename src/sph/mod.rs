@@ -16,6 +16,7 @@ pub mod eos;
 pub mod kernel;
 pub mod neighbours;
 pub mod solver;
+pub mod team;
 pub mod walls;
 
 /// The solver's floating-point type.

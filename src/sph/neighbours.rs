@@ -10,8 +10,8 @@
 //! half the skin.
 
 use super::Real;
+use super::team::Team;
 use glam::DVec2;
-use rayon::prelude::*;
 use std::ops::Range;
 
 /// Periodicity in x: positions live in [x_min, x_min + length).
@@ -68,7 +68,7 @@ pub struct NeighbourList {
     blocks: Vec<(Vec<u32>, Vec<usize>)>,
 }
 
-/// Targets per block of the parallel search.
+/// Targets per block of the parallel search, and positions per item of the other parallel loops.
 const BLOCK: usize = 256;
 
 impl NeighbourList {
@@ -86,17 +86,22 @@ impl NeighbourList {
     /// (checked when the case is validated).
     pub fn build(
         &mut self,
+        team: &Team,
         positions: &[DVec2],
         n_targets: usize,
         radius: Real,
         periodic: Option<PeriodicX>,
         rigid: Range<usize>,
     ) {
-        let grid = Grid::new(positions, &rigid, radius, periodic);
+        let grid = Grid::new(team, positions, &rigid, radius, periodic);
         // Counting sort of the particles in the grid's window by cell, stable in particle index.
         let cells = grid.nx * grid.ny;
-        self.cell_of.clear();
-        self.cell_of.par_extend(positions.par_iter().map(|&x| grid.cell_index(x).unwrap_or(cells)));
+        self.cell_of.resize(positions.len(), 0);
+        team.for_each(self.cell_of.chunks_mut(BLOCK).zip(positions.chunks(BLOCK)), |(cell_of, xs)| {
+            for (c, &x) in cell_of.iter_mut().zip(xs) {
+                *c = grid.cell_index(x).unwrap_or(cells);
+            }
+        });
         self.cell_start.clear();
         self.cell_start.resize(cells + 2, 0);
         for &c in &self.cell_of {
@@ -115,8 +120,12 @@ impl NeighbourList {
                 fill[c] += 1;
             }
         }
-        self.sorted_x.clear();
-        self.sorted_x.par_extend(self.sorted.par_iter().map(|&p| positions[p as usize]));
+        self.sorted_x.resize(self.sorted.len(), DVec2::ZERO);
+        team.for_each(self.sorted_x.chunks_mut(BLOCK).zip(self.sorted.chunks(BLOCK)), |(xs, ps)| {
+            for (x, &p) in xs.iter_mut().zip(ps) {
+                *x = positions[p as usize];
+            }
+        });
 
         let search = Search {
             grid: &grid,
@@ -130,14 +139,18 @@ impl NeighbourList {
         // Each block of targets searches once into its own buffer; the buffers are then joined in
         // block order, so the result does not depend on the thread count.
         self.blocks.resize_with(n_targets.div_ceil(BLOCK), Default::default);
-        self.blocks.par_iter_mut().with_max_len(1).enumerate().for_each(|(b, (pairs, counts))| {
+        team.for_each(self.blocks.iter_mut().enumerate(), |(b, block)| {
+            // The buffers grow on this thread's stack: the headers of neighbouring blocks share a
+            // cache line, which two threads writing them at every push would pass back and forth.
+            let (mut pairs, mut counts) = std::mem::take(block);
             pairs.clear();
             counts.clear();
             for i in b * BLOCK..((b + 1) * BLOCK).min(n_targets) {
                 let before = pairs.len();
-                search.visit(i, pairs);
+                search.visit(i, &mut pairs);
                 counts.push(pairs.len() - before);
             }
+            *block = (pairs, counts);
         });
         // Join: each block copies its pairs and its targets' starts into place.
         let total = self.blocks.iter().map(|(pairs, _)| pairs.len()).sum();
@@ -152,7 +165,7 @@ impl NeighbourList {
             jobs.push((block, block_start, block_pairs, offset));
             (start, pairs, offset) = (rest_start, rest_pairs, offset + block.0.len());
         }
-        jobs.into_par_iter().for_each(|((from, counts), start, pairs, mut offset)| {
+        team.for_each(jobs, |((from, counts), start, pairs, mut offset)| {
             pairs.copy_from_slice(from);
             for (s, c) in start.iter_mut().zip(counts) {
                 offset += c;
@@ -162,10 +175,11 @@ impl NeighbourList {
     }
 }
 
-/// Calls `f(i, slice, value)` in parallel for each i, where slice is `data[start[i]..start[i + 1]]`
-/// and value is `per_target[i]`. Tasks of 64 targets (~10 µs on the drop) keep the two threads
-/// finishing together: a thread left waiting much longer falls asleep and is slow to wake.
-pub fn par_fill_ranges<T: Send, U: Send>(
+/// Calls `f(i, slice, value)` on the threads of `team` for each i, where slice is
+/// `data[start[i]..start[i + 1]]` and value is `per_target[i]`. Items of 64 targets (~10 µs on the
+/// drop) keep the threads finishing together.
+pub fn fill_ranges<T: Send, U: Send>(
+    team: &Team,
     data: &mut [T],
     start: &[usize],
     per_target: &mut [U],
@@ -185,7 +199,7 @@ pub fn par_fill_ranges<T: Send, U: Send>(
         rest = tail;
         rest_targets = targets_tail;
     }
-    chunks.into_par_iter().with_max_len(1).for_each(|(c0, c1, chunk, targets)| {
+    team.for_each(chunks, |(c0, c1, chunk, targets)| {
         let base = start[c0];
         for (i, value) in (c0..c1).zip(targets) {
             f(i, &mut chunk[start[i] - base..start[i + 1] - base], value);
@@ -208,12 +222,18 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(positions: &[DVec2], rigid: &Range<usize>, radius: Real, periodic: Option<PeriodicX>) -> Self {
+    fn new(
+        team: &Team,
+        positions: &[DVec2],
+        rigid: &Range<usize>,
+        radius: Real,
+        periodic: Option<PeriodicX>,
+    ) -> Self {
+        let empty = (DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY));
+        let span = |(lo, hi): (DVec2, DVec2), (a, b): (DVec2, DVec2)| (lo.min(a), hi.max(b));
         let bounds = |xs: &[DVec2]| {
-            let empty = || (DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY));
-            xs.par_iter()
-                .fold(empty, |(lo, hi), &x| (lo.min(x), hi.max(x)))
-                .reduce(empty, |(lo, hi), (a, b)| (lo.min(a), hi.max(b)))
+            let run = |xs: &[DVec2]| xs.iter().fold(empty, |acc, &x| span(acc, (x, x)));
+            team.map_reduce(xs.chunks(BLOCK), run, empty, span)
         };
         let (lo, hi) = bounds(positions);
         let (lo, hi) = if positions.is_empty() { (DVec2::ZERO, DVec2::ONE) } else { (lo, hi) };
@@ -364,7 +384,7 @@ mod tests {
         rigid: Range<usize>,
     ) {
         let mut list = NeighbourList::default();
-        list.build(positions, n_targets, radius, periodic, rigid.clone());
+        Team::scope(|team| list.build(team, positions, n_targets, radius, periodic, rigid.clone()));
         let expected = brute_force(positions, n_targets, radius, periodic, rigid);
         for (i, want) in expected.iter().enumerate() {
             let mut got = list.of(i).to_vec();
@@ -426,7 +446,7 @@ mod tests {
         ];
         check(&positions, positions.len(), radius, periodic);
         let mut list = NeighbourList::default();
-        list.build(&positions, 1, radius, periodic, 0..0);
+        Team::scope(|team| list.build(team, &positions, 1, radius, periodic, 0..0));
         let mut js = list.of(0).to_vec();
         js.sort_unstable();
         assert_eq!(js, vec![1, 3, 4]);

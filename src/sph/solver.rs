@@ -14,17 +14,22 @@ use super::artificial_stress::{ArtificialStress, PairFactor, PairWeight};
 use super::constitutive::Rheology;
 use super::eos::Eos;
 use super::kernel::Quintic;
-use super::neighbours::{NeighbourList, PeriodicX, delta, par_fill_ranges};
+use super::neighbours::{NeighbourList, PeriodicX, delta, fill_ranges};
+use super::team::Team;
 use super::walls::Wall;
 use super::{Real, max_abs};
 use glam::{DMat2, DVec2};
 use multiversion::multiversion;
-use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
-/// Longest run of particles one parallel task takes: short enough that the other thread can share
-/// the loop while one of them is still waking (rayon's default leaves are half a loop).
+/// Particles per item of a parallel loop: about 30 items per loop on the paper drop, so the threads
+/// finish within a few microseconds of each other.
 const LEAF: usize = 256;
+
+/// `data` in runs of [`LEAF`], each with the index of its first element.
+fn leaves<T>(data: &mut [T]) -> impl Iterator<Item = (usize, &mut [T])> {
+    data.chunks_mut(LEAF).enumerate().map(|(c, run)| (c * LEAF, run))
+}
 
 /// Everything the step needs that does not change while it runs.
 #[derive(Clone, Debug)]
@@ -123,80 +128,90 @@ impl FluidState {
         self.x.is_empty()
     }
 
-    /// The opening half of a step, one pass: v += ½dt · a, then x += dt · v. Returns the largest
+    /// The opening half of a step, one pass: v += ½Δt · a, then x += Δt · v. Returns the largest
     /// distance of a particle from where it was at the last neighbour rebuild (`built_at`; ∞ when
     /// there was none), which decides the next rebuild.
-    fn kick_drift(
-        &mut self,
-        dt: Real,
-        accel: &[DVec2],
-        periodic: Option<PeriodicX>,
-        built_at: &[DVec2],
-    ) -> Real {
-        let moved = self.x.par_iter_mut().zip(&mut self.v).zip(accel).enumerate().with_max_len(LEAF).map(
-            |(i, ((x, v), a))| {
-                *v += *a * (0.5 * dt);
-                *x += *v * dt;
-                if let Some(p) = periodic {
-                    *x = p.wrap_position(*x);
+    fn kick_drift(&mut self, team: &Team, params: &Params, accel: &[DVec2], built_at: &[DVec2]) -> Real {
+        let (dt, periodic) = (params.dt, params.periodic);
+        let leaves = leaves(&mut self.x).zip(self.v.chunks_mut(LEAF)).zip(accel.chunks(LEAF));
+        team.map_reduce(
+            leaves,
+            |(((i0, x), v), a)| {
+                let mut moved: Real = 0.0;
+                for (i, ((x, v), a)) in (i0..).zip(x.iter_mut().zip(v).zip(a)) {
+                    *v += *a * (0.5 * dt);
+                    *x += *v * dt;
+                    if let Some(p) = periodic {
+                        *x = p.wrap_position(*x);
+                    }
+                    let from_build =
+                        built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length());
+                    moved = moved.max(from_build);
                 }
-                built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length())
+                moved
             },
-        );
-        moved.reduce(|| 0.0, Real::max)
+            0.0,
+            Real::max,
+        )
     }
 
-    /// The closing half of a step, one pass: a = Dv/Dt from `acceleration` into `accel`, v += dt · a,
-    /// and the guard's scan of each particle as soon as it is kicked, with the smallest of the
-    /// fluid's nearest-pair distances in `sums`. Returns the lowest-numbered particle the guard
-    /// flags (whatever the thread count) and that distance.
+    /// The closing half of a step, one pass: a = Dv/Dt from `acceleration` into `accel`,
+    /// v += ½Δt · a, and the guard's scan of each particle as soon as it is kicked, with the
+    /// smallest of the fluid's nearest-pair distances in `sums`. Returns the lowest-numbered
+    /// particle the guard flags (whatever the thread count) and that distance.
     fn accelerate_kick_scan(
         &mut self,
-        dt: Real,
+        team: &Team,
+        params: &Params,
         accel: &mut [DVec2],
         acceleration: impl Fn(usize) -> DVec2 + Sync,
         sums: &[PairSums],
-        guard: &Guard,
-        rho0: Real,
     ) -> (Option<(usize, Flag)>, Real) {
+        let (half_dt, guard, rho0) = (0.5 * params.dt, &params.guard, params.eos.rho0);
         let Self { x, v, rho, tau, .. } = self;
-        let kicked = v.par_iter_mut().zip(accel).zip(sums).enumerate().with_max_len(LEAF).map(
-            |(i, ((v, a), sums))| {
-                *a = acceleration(i);
-                *v += *a * dt;
-                (guard.flag(x[i], *v, rho[i], tau[i], rho0).map(|f| (i, f)), sums.nearest)
+        let leaves = leaves(v).zip(accel.chunks_mut(LEAF)).zip(sums.chunks(LEAF));
+        team.map_reduce(
+            leaves,
+            |(((i0, v), a), sums)| {
+                let (mut flagged, mut nearest) = (None, Real::INFINITY);
+                for (i, ((v, a), sums)) in (i0..).zip(v.iter_mut().zip(a).zip(sums)) {
+                    *a = acceleration(i);
+                    *v += *a * half_dt;
+                    flagged = flagged.or_else(|| guard.flag(x[i], *v, rho[i], tau[i], rho0).map(|f| (i, f)));
+                    nearest = nearest.min(sums.nearest);
+                }
+                (flagged, nearest)
             },
-        );
-        kicked.reduce(|| (None, Real::INFINITY), |(f, r), (g, q)| (f.or(g), r.min(q)))
+            (None, Real::INFINITY),
+            |(f, r), (g, q)| (f.or(g), r.min(q)),
+        )
     }
 
     /// ρ += dt · Dρ/Dt (S9) and τ over dt by the midpoint rule of S11 under the step's velocity
     /// gradient, from the pair sums of the fluid and then the wall dummies (whose τ is integrated
     /// with [`WallStress::Constitutive`]).
-    fn advance_material(&mut self, dt: Real, rheology: &Rheology, sums: &[PairSums]) {
+    fn advance_material(&mut self, team: &Team, dt: Real, rheology: &Rheology, sums: &[PairSums]) {
         let midpoint = |k: DMat2, tau: DMat2| {
             let half = tau + rheology.stress_rate(k, tau) * (0.5 * dt);
             tau + rheology.stress_rate(k, half) * dt
         };
         let (fluid, wall) = sums.split_at(self.x.len());
         let Self { rho, tau, wall_tau, .. } = self;
-        // One parallel region for both: the dummies' share is small.
-        rayon::join(
-            || {
-                rho.par_iter_mut().zip(tau).zip(fluid).with_max_len(LEAF).for_each(|((rho, tau), t)| {
-                    *rho += t.drho * dt;
-                    *tau = midpoint(t.k, *tau);
-                })
-            },
-            || {
+        let fluid_leaves = rho.chunks_mut(LEAF).zip(tau.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
+        team.for_each(fluid_leaves, |((rho, tau), sums)| {
+            for ((rho, tau), t) in rho.iter_mut().zip(tau).zip(sums) {
+                *rho += t.drho * dt;
+                *tau = midpoint(t.k, *tau);
+            }
+        });
+        team.for_each(wall_tau.chunks_mut(LEAF).zip(wall.chunks(LEAF)), |(wall_tau, sums)| {
+            for (tau, t) in wall_tau.iter_mut().zip(sums) {
                 // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
-                wall_tau
-                    .par_iter_mut()
-                    .zip(wall)
-                    .filter(|(tau, t)| t.k != DMat2::ZERO || **tau != DMat2::ZERO)
-                    .for_each(|(tau, t)| *tau = Wall::without_normal_stress(midpoint(t.k, *tau)))
-            },
-        );
+                if t.k != DMat2::ZERO || *tau != DMat2::ZERO {
+                    *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
+                }
+            }
+        });
     }
 }
 
@@ -358,11 +373,20 @@ impl Solver {
         // The acceleration of the initial state, for the first kick; it also fills the neighbour
         // list, so the indicators hold from step 0.
         let Self { params, mass, state, scratch, timings, accel, .. } = &mut solver;
-        locate(params, *mass, state, scratch, timings, true);
-        kinematics(params, *mass, scratch, timings);
-        stresses(params, *mass, state, scratch);
-        (0..state.len()).into_par_iter().map(acceleration(params, *mass, scratch)).collect_into_vec(accel);
-        solver.min_pair = min_fluid_pair(&solver.scratch) / solver.params.spacing;
+        let nearest = Team::scope(|team| {
+            locate(team, params, *mass, state, scratch, timings, true);
+            kinematics(team, params, *mass, scratch, timings);
+            stresses(team, params, *mass, state, scratch);
+            accel.resize(state.len(), DVec2::ZERO);
+            let acceleration = acceleration(params, *mass, scratch);
+            team.for_each(leaves(accel), |(i0, a)| {
+                (i0..).zip(a).for_each(|(i, a)| *a = acceleration(i));
+            });
+            let sums = &scratch.sums[..scratch.n_fluid];
+            let nearest = |sums: &[PairSums]| sums.iter().fold(Real::INFINITY, |r, t| r.min(t.nearest));
+            team.map_reduce(sums.chunks(LEAF), nearest, Real::INFINITY, Real::min)
+        });
+        solver.min_pair = nearest / solver.params.spacing;
         solver.timings = StageTimings::default();
         solver
     }
@@ -400,7 +424,10 @@ impl Solver {
     /// Mirror particles of the current state: (position, velocity, τ), for interpolation.
     pub fn mirrors(&self) -> Vec<(DVec2, DVec2, DMat2)> {
         let s = &self.state;
-        mirror_sources(&self.params.walls, &s.x, self.params.kernel.radius())
+        let sources =
+            Team::scope(|team| mirror_sources(team, &self.params.walls, &s.x, self.params.kernel.radius()));
+        sources
+            .into_iter()
             .map(|(i, w)| {
                 let wall = &self.params.walls[w];
                 (wall.reflect(s.x[i]), wall.mirror_velocity(s.v[i]), s.tau[i])
@@ -413,23 +440,25 @@ impl Solver {
     pub fn advance(&mut self) -> Result<(), Divergence> {
         let dt = self.params.dt;
         let Self { params, mass, state, scratch, timings, accel, min_pair, .. } = self;
-        let t0 = Instant::now();
-        let moved = state.kick_drift(dt, accel, params.periodic, &scratch.built_at);
-        timings.integrate += t0.elapsed();
-        let rebuild = moved >= 0.5 * params.skin;
-        locate(params, *mass, state, scratch, timings, rebuild);
-        kinematics(params, *mass, scratch, timings);
-        let t0 = Instant::now();
-        state.advance_material(dt, &params.rheology, &scratch.sums);
-        timings.integrate += t0.elapsed();
-        let t0 = Instant::now();
-        stresses(params, *mass, state, scratch);
-        let (guard, rho0, nearest) = (&params.guard, params.eos.rho0, &scratch.sums[..scratch.n_fluid]);
-        let acceleration = acceleration(params, *mass, scratch);
-        let (flagged, nearest) =
-            state.accelerate_kick_scan(0.5 * dt, accel, acceleration, nearest, guard, rho0);
-        *min_pair = nearest / params.spacing;
-        timings.forces += t0.elapsed();
+        let flagged = Team::scope(|team| {
+            let t0 = Instant::now();
+            let moved = state.kick_drift(team, params, accel, &scratch.built_at);
+            timings.integrate += t0.elapsed();
+            let rebuild = moved >= 0.5 * params.skin;
+            locate(team, params, *mass, state, scratch, timings, rebuild);
+            kinematics(team, params, *mass, scratch, timings);
+            let t0 = Instant::now();
+            state.advance_material(team, dt, &params.rheology, &scratch.sums);
+            timings.integrate += t0.elapsed();
+            let t0 = Instant::now();
+            stresses(team, params, *mass, state, scratch);
+            let acceleration = acceleration(params, *mass, scratch);
+            let nearest = &scratch.sums[..scratch.n_fluid];
+            let (flagged, nearest) = state.accelerate_kick_scan(team, params, accel, acceleration, nearest);
+            *min_pair = nearest / params.spacing;
+            timings.forces += t0.elapsed();
+            flagged
+        });
         self.time += dt;
         self.step += 1;
         let fail = |particle, (quantity, value, limit)| {
@@ -460,22 +489,18 @@ impl Solver {
 }
 
 /// (fluid particle, wall) for every fluid particle within `reach` of a wall, in a fixed order.
-fn mirror_sources<'a>(
-    walls: &'a [Wall],
-    x: &'a [DVec2],
-    reach: Real,
-) -> impl ParallelIterator<Item = (usize, usize)> + 'a {
-    x.par_iter().enumerate().flat_map_iter(move |(i, &x_i)| {
-        walls
-            .iter()
-            .enumerate()
-            .filter(move |(_, w)| w.mirror_position(x_i, reach).is_some())
-            .map(move |(w, _)| (i, w))
+fn mirror_sources(team: &Team, walls: &[Wall], x: &[DVec2], reach: Real) -> Vec<(usize, usize)> {
+    let sources = |c: usize| {
+        let run = c * LEAF..((c + 1) * LEAF).min(x.len());
+        let near = |i: usize| {
+            walls.iter().enumerate().filter(move |(_, w)| w.mirror_position(x[i], reach).is_some())
+        };
+        run.flat_map(|i| near(i).map(move |(w, _)| (i, w))).collect::<Vec<_>>()
+    };
+    team.map_reduce(0..x.len().div_ceil(LEAF), sources, Vec::new(), |mut all, run| {
+        all.extend(run);
+        all
     })
-}
-
-fn min_fluid_pair(s: &Scratch) -> Real {
-    s.sums[..s.n_fluid].par_iter().map(|t| t.nearest).reduce(|| Real::INFINITY, Real::min)
 }
 
 fn closest_pair_particle(s: &Scratch) -> usize {
@@ -486,6 +511,7 @@ fn closest_pair_particle(s: &Scratch) -> usize {
 /// Places fluid, wall dummies and mirrors at the state's positions and velocities; `rebuild` renews
 /// the mirror set and the neighbour lists (radius 3h + skin).
 fn locate(
+    team: &Team,
     params: &Params,
     mass: Real,
     state: &FluidState,
@@ -496,14 +522,13 @@ fn locate(
     let t0 = Instant::now();
     let reach = params.kernel.radius() + params.skin;
     if rebuild {
-        s.mirror_of.clear();
-        s.mirror_of.par_extend(mirror_sources(&params.walls, &state.x, reach));
+        s.mirror_of = mirror_sources(team, &params.walls, &state.x, reach);
     }
-    assemble_motion(params, mass, state, s);
+    assemble_motion(team, params, mass, state, s);
     let t1 = Instant::now();
     if rebuild {
         let walls = s.n_fluid..s.n_fluid + s.n_wall;
-        s.neighbours.build(&s.x, walls.end, reach, params.periodic, walls);
+        s.neighbours.build(team, &s.x, walls.end, reach, params.periodic, walls);
         s.built_at.clone_from(&state.x);
     }
     let t2 = Instant::now();
@@ -570,7 +595,7 @@ impl<'a> Layout<'a> {
 /// Lays out what the kinematics pass reads of fluid, wall dummies and the current mirror set:
 /// positions, velocities, ρ and m/ρ. Mirrors (§3.1) sit at the mirrored position with
 /// v_m = 2v_o − v_i and the source's ρ; dummies at rest with ρ₀.
-fn assemble_motion(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+fn assemble_motion(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
     s.n_fluid = state.len();
     s.n_wall = params.walls.iter().map(|w| w.particles.len()).sum();
     let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
@@ -579,15 +604,18 @@ fn assemble_motion(params: &Params, mass: Real, state: &FluidState, s: &mut Scra
     s.v.resize(n, DVec2::ZERO);
     s.rho.resize(n, 0.0);
     s.volume.resize(n, 0.0);
-    let all = s.x.par_iter_mut().zip(&mut s.v).zip(&mut s.rho).zip(&mut s.volume).enumerate();
-    all.with_max_len(LEAF).for_each(|(n, (((x, v), rho), volume))| {
-        (*x, *v) = match layout.origin(n) {
-            Origin::Fluid(i) => (state.x[i], state.v[i]),
-            Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
-            Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
-        };
-        *rho = layout.density(n, state, params.eos.rho0);
-        *volume = mass / *rho;
+    let leaves =
+        leaves(&mut s.x).zip(s.v.chunks_mut(LEAF)).zip(s.rho.chunks_mut(LEAF)).zip(s.volume.chunks_mut(LEAF));
+    team.for_each(leaves, |((((n0, x), v), rho), volume)| {
+        for (n, (((x, v), rho), volume)) in (n0..).zip(x.iter_mut().zip(v).zip(rho).zip(volume)) {
+            (*x, *v) = match layout.origin(n) {
+                Origin::Fluid(i) => (state.x[i], state.v[i]),
+                Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
+                Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
+            };
+            *rho = layout.density(n, state, params.eos.rho0);
+            *volume = mass / *rho;
+        }
     });
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
@@ -600,7 +628,7 @@ const LANES: usize = 8;
 /// (kept for the later passes), the velocity gradient, the fluid's Dρ/Dt and the artificial
 /// viscosity's pair sum:
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
-fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
+fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
     let t0 = Instant::now();
     let (neighbours, x, v, rho, volume) = (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume);
     let h = params.kernel.h;
@@ -610,7 +638,7 @@ fn kinematics(params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageT
     let viscous = two_alpha_c_h > 0.0;
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     s.sums.resize(neighbours.n_targets(), PairSums::default());
-    par_fill_ranges(&mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
+    fill_ranges(team, &mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
         *sums = if viscous {
             kinematics_of::<true>(i, &pairs, out)
         } else {
@@ -693,7 +721,7 @@ fn kinematics_of<const VISCOUS: bool>(i: usize, pairs: &Pairs, out: &mut [PairKe
 /// after they have advanced: the fluid's, the source's on a mirror, and on a wall dummy ρ₀ with p
 /// (and, with [`WallStress::Shepard`], τ) as Shepard averages over its fluid neighbours (S13):
 /// A_w = Σ_j (m_j/ρ_j) A_j W_wj / Σ_j (m_j/ρ_j) W_wj, the wall-normal normal stress zero.
-fn stresses(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
     let (eta_s, eos) = (params.rheology.eta_s, params.eos);
     let art = params.artificial_stress;
     let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
@@ -717,24 +745,26 @@ fn stresses(params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
         };
         (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
     };
-    s.sigma_rho2.par_iter_mut().zip(&mut s.art).enumerate().with_max_len(LEAF).for_each(
-        |(n, (sigma_rho2, r))| {
-            let rho = layout.density(n, state, eos.rho0);
-            let (p, tau) = match layout.origin(n) {
-                Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
-                Origin::Wall(..) => wall_values(n, n - layout.n_fluid),
-            };
-            let k = layout.velocity_gradient(n, sums);
-            let sigma = DMat2::IDENTITY * -p + (k + k.transpose()) * eta_s + tau;
-            if sigma == DMat2::ZERO {
-                // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
-                (*sigma_rho2, *r) = (DMat2::ZERO, DMat2::ZERO);
-                return;
-            }
-            *sigma_rho2 = sigma * (1.0 / (rho * rho));
-            *r = art.tensor(sigma, p, rho);
-        },
-    );
+    // (σ/ρ², R) of particle n.
+    let stress = |n: usize| {
+        let rho = layout.density(n, state, eos.rho0);
+        let (p, tau) = match layout.origin(n) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
+            Origin::Wall(..) => wall_values(n, n - layout.n_fluid),
+        };
+        let k = layout.velocity_gradient(n, sums);
+        let sigma = DMat2::IDENTITY * -p + (k + k.transpose()) * eta_s + tau;
+        if sigma == DMat2::ZERO {
+            // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
+            return (DMat2::ZERO, DMat2::ZERO);
+        }
+        (sigma * (1.0 / (rho * rho)), art.tensor(sigma, p, rho))
+    };
+    team.for_each(leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF)), |((n0, sigma_rho2), r)| {
+        for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
+            (*sigma_rho2, *r) = stress(n);
+        }
+    });
 }
 
 /// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F of fluid particle
