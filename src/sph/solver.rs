@@ -373,7 +373,7 @@ impl Solver {
         // The acceleration of the initial state, for the first kick; it also fills the neighbour
         // list, so the indicators hold from step 0.
         let Self { params, mass, state, scratch, timings, accel, .. } = &mut solver;
-        let nearest = Team::scope(|team| {
+        Team::scope(|team| {
             locate(team, params, *mass, state, scratch, timings, true);
             kinematics(team, params, *mass, scratch, timings);
             stresses(team, params, *mass, state, scratch);
@@ -382,10 +382,8 @@ impl Solver {
             team.for_each(leaves(accel), |(i0, a)| {
                 (i0..).zip(a).for_each(|(i, a)| *a = acceleration(i));
             });
-            let sums = &scratch.sums[..scratch.n_fluid];
-            let nearest = |sums: &[PairSums]| sums.iter().fold(Real::INFINITY, |r, t| r.min(t.nearest));
-            team.map_reduce(sums.chunks(LEAF), nearest, Real::INFINITY, Real::min)
         });
+        let nearest = scratch.sums[..scratch.n_fluid].iter().fold(Real::INFINITY, |r, t| r.min(t.nearest));
         solver.min_pair = nearest / solver.params.spacing;
         solver.timings = StageTimings::default();
         solver
