@@ -4,6 +4,8 @@
 use crate::case::Case;
 use crate::scenario;
 use crate::sph::Real;
+use crate::sph::Solver;
+use std::sync::Barrier;
 use std::time::Instant;
 
 /// A benchmark case: a shipped case file with overrides.
@@ -44,15 +46,20 @@ pub struct BenchResult {
     /// Median over the repeats of this rate over the 1-thread rate of the same repeat (for
     /// more than one thread).
     pub speedup: Option<Real>,
+    /// Median over the repeats of [`copies_rate`] over the 1-thread rate of the same repeat (on
+    /// the 2-thread line): what this machine gives two threads with nothing shared, for the work
+    /// of this very case, to read `speedup` against.
+    pub copies_speedup: Option<Real>,
 }
 
 impl BenchResult {
     /// `case=NAME particles=N threads=T particle_steps_per_s=X ...`
     pub fn line(&self, name: &str) -> String {
         let speedup = self.speedup.map_or(String::new(), |s| format!(" speedup={s:.3}"));
+        let copies = self.copies_speedup.map_or(String::new(), |s| format!(" copies_speedup={s:.3}"));
         format!(
             "case={name} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} \
-             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={:.0}{speedup}",
+             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={:.0}{speedup}{copies}",
             self.particles,
             self.threads,
             self.particle_steps_per_s,
@@ -70,10 +77,13 @@ const WARM_UP_STEPS: u64 = 5;
 /// The thread counts measured.
 const THREADS: [usize; 2] = [1, 2];
 
+fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    Ok(rayon::ThreadPoolBuilder::new().num_threads(threads).build()?)
+}
+
 /// A thread pool of each count of [`THREADS`].
 fn pools() -> anyhow::Result<[rayon::ThreadPool; 2]> {
-    let [one, two] = THREADS.map(|t| rayon::ThreadPoolBuilder::new().num_threads(t).build());
-    Ok([one?, two?])
+    Ok([pool(THREADS[0])?, pool(THREADS[1])?])
 }
 
 /// One timed run of a case: rate, particles, neighbours, simulated time per step, peak heap.
@@ -85,17 +95,28 @@ struct Run {
     peak: Real,
 }
 
-fn run_once(case: &Case, steps: u64) -> anyhow::Result<Run> {
-    let baseline = memory::reset_peak();
+/// The case's solver after its warm-up steps.
+fn warmed_up(case: &Case) -> anyhow::Result<Solver> {
     let mut solver = scenario::build(case);
     for _ in 0..WARM_UP_STEPS {
         solver.advance()?;
     }
+    Ok(solver)
+}
+
+/// Wall time of `steps` steps [s].
+fn seconds_of(solver: &mut Solver, steps: u64) -> anyhow::Result<Real> {
     let start = Instant::now();
     for _ in 0..steps {
         solver.advance()?;
     }
-    let secs = start.elapsed().as_secs_f64();
+    Ok(start.elapsed().as_secs_f64())
+}
+
+fn run_once(case: &Case, steps: u64) -> anyhow::Result<Run> {
+    let baseline = memory::reset_peak();
+    let mut solver = warmed_up(case)?;
+    let secs = seconds_of(&mut solver, steps)?;
     let n = solver.n_fluid();
     Ok(Run {
         rate: n as Real * steps as Real / secs,
@@ -106,25 +127,55 @@ fn run_once(case: &Case, steps: u64) -> anyhow::Result<Run> {
     })
 }
 
+/// Particle-steps per second of two copies of the case run at once, each on its own 1-thread
+/// pool (nothing shared but the machine), their clocks started together: 2 · particles · steps /
+/// the time until both have finished.
+fn copies_rate(case: &Case, steps: u64, pools: &[rayon::ThreadPool; 2]) -> anyhow::Result<Real> {
+    let start = Barrier::new(pools.len());
+    let copy = |pool: &rayon::ThreadPool| {
+        pool.install(|| {
+            let warm = warmed_up(case);
+            start.wait(); // also when the warm-up failed, so that the other copy is not left waiting
+            let mut solver = warm?;
+            Ok::<_, anyhow::Error>((solver.n_fluid(), seconds_of(&mut solver, steps)?))
+        })
+    };
+    let runs = std::thread::scope(|s| {
+        let handles = pools.each_ref().map(|pool| s.spawn(move || copy(pool)));
+        handles.map(|h| h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)))
+    });
+    let (mut work, mut secs) = (0.0, 0.0);
+    for run in runs {
+        let (n, s) = run?;
+        work += n as Real * steps as Real;
+        secs = Real::max(secs, s);
+    }
+    Ok(work / secs)
+}
+
 fn median(mut values: Vec<Real>) -> Real {
     values.sort_by(Real::total_cmp);
     values[values.len() / 2]
 }
 
-/// Runs `case` for its steps `repeats` times with each thread count of [`THREADS`], the counts
-/// taking turns within each repeat so that a slow spell of a shared machine falls on all of them;
-/// keeps the median rate of each count and the median of the per-repeat speed-ups.
+/// Runs `case` for its steps `repeats` times with each thread count of [`THREADS`] and as two
+/// copies at once ([`copies_rate`]), the three taking turns within each repeat so that a slow
+/// spell of a shared machine falls on all of them; keeps the median rate of each count and the
+/// medians of the per-repeat speed-ups.
 pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>> {
     let overrides: Vec<String> = c.overrides.iter().map(|s| s.to_string()).collect();
     let case = Case::load(std::path::Path::new(c.file), &overrides)?;
-    let pools = pools()?;
+    let (pools, copy_pools) = (pools()?, [pool(1)?, pool(1)?]);
     let mut runs: Vec<Vec<Run>> = THREADS.iter().map(|_| Vec::new()).collect();
+    let mut copies = Vec::new();
     for _ in 0..repeats.max(1) {
         for (pool, runs) in pools.iter().zip(&mut runs) {
             runs.push(pool.install(|| run_once(&case, c.steps))?);
         }
+        copies.push(copies_rate(&case, c.steps, &copy_pools)?);
     }
     let serial: Vec<Real> = runs[0].iter().map(|r| r.rate).collect();
+    let copies_speedup = median(copies.iter().zip(&serial).map(|(c, s)| c / s).collect());
     Ok(THREADS
         .iter()
         .zip(&runs)
@@ -141,6 +192,7 @@ pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>
                 wall_per_sim_ms: last.particles as Real / (rate * last.sim_ms_per_step),
                 peak_heap_bytes_per_particle: last.peak,
                 speedup: (threads > 1).then(|| median(ratios)),
+                copies_speedup: (threads == 2).then_some(copies_speedup),
             }
         })
         .collect())

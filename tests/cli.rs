@@ -224,7 +224,8 @@ fn a_tiny_sweep_writes_standalone_runs_and_a_combined_csv() {
 }
 
 /// `ptt-sph bench` prints the lines scripts read: `case=NAME particles=N threads=T
-/// particle_steps_per_s=X` first, for 1 and 2 threads, and the 2-thread line's speed-up.
+/// particle_steps_per_s=X` first, for 1 and 2 threads, and the 2-thread line's speed-up and that
+/// of two independent copies.
 #[test]
 fn bench_prints_one_line_per_case_and_thread_count() {
     let out =
@@ -238,7 +239,13 @@ fn bench_prints_one_line_per_case_and_thread_count() {
         assert_eq!(fields[..3], ["case=channel-seed", "particles=490", &format!("threads={threads}")[..]]);
         let rate: f64 = fields[3].strip_prefix("particle_steps_per_s=").expect(line).parse().expect(line);
         assert!(rate > 0.0, "{line}");
-        assert_eq!(line.contains(" speedup="), threads == 2, "{line}");
+        for field in [" speedup=", " copies_speedup="] {
+            let value = line.split(field).nth(1).map(|v| v.split(' ').next().unwrap().parse::<f64>());
+            match value {
+                Some(v) => assert!(threads == 2 && v.expect(line) > 0.0, "{line}"),
+                None => assert_eq!(threads, 1, "{line}"),
+            }
+        }
     }
     let out = bin().args(["bench", "--only", "ceiling", "--repeats", "1"]).output().expect("binary runs");
     let text = String::from_utf8_lossy(&out.stdout);
