@@ -346,7 +346,7 @@ pub fn soak(steps: u64, every: u64, mut report: impl FnMut(&SoakReport)) -> anyh
     let mut solver = scenario::build(&case);
     let height = match case.geometry() {
         crate::case::Geometry::Channel(c) => c.height,
-        crate::case::Geometry::Drop(_) => anyhow::bail!("the soak case must be a channel"),
+        _ => anyhow::bail!("the soak case must be a channel"),
     };
     let m0 = solver.total_mass();
     let rho0 = solver.params.eos.rho0;

@@ -96,6 +96,39 @@ pub struct ChannelGeometry {
     pub body_force: Real,
 }
 
+/// `[pipe]`: start-up of flow in a round pipe of radius R, periodic along the axis. Solved in the
+/// meridian plane with the axis along x (z = x, r = y): the wall r = R is the line y = R.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PipeGeometry {
+    /// Radius R [m]; the length scale.
+    pub radius: Real,
+    /// Periodic length along the axis [m].
+    pub length: Real,
+    /// Body force per unit mass F along the axis [m/s²].
+    pub body_force: Real,
+}
+
+/// Whether a drop is a planar cylinder of liquid or a body of revolution about x = 0.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Symmetry {
+    /// A 2-D drop: an endless liquid cylinder lying on the plate (the seed's).
+    #[default]
+    Planar,
+    /// A round drop: axisymmetric about the vertical axis x = 0, only r = x ≥ 0 simulated.
+    Axisymmetric,
+}
+
+impl std::fmt::Display for Symmetry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Symmetry::Planar => "planar",
+            Symmetry::Axisymmetric => "axisymmetric",
+        })
+    }
+}
+
 /// `[drop]`: a round drop falling onto a plate at y = 0.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -110,6 +143,9 @@ pub struct DropGeometry {
     pub gravity: Real,
     /// The plate spans −half_width ≤ x ≤ half_width at y = 0 [m].
     pub plate_half_width: Real,
+    /// Planar (default) or axisymmetric about x = 0 (then the centre and velocity have x = 0).
+    #[serde(default)]
+    pub symmetry: Symmetry,
 }
 
 /// `[discretisation]`.
@@ -275,6 +311,8 @@ pub struct Case {
     pub channel: Option<ChannelGeometry>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drop: Option<DropGeometry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pipe: Option<PipeGeometry>,
     pub discretisation: Discretisation,
     #[serde(default = "no_artificial_stress")]
     pub artificial_stress: ArtificialStressSpec,
@@ -299,6 +337,7 @@ fn no_artificial_stress() -> ArtificialStressSpec {
 pub enum Geometry {
     Channel(ChannelGeometry),
     Drop(DropGeometry),
+    Pipe(PipeGeometry),
 }
 
 /// Physical values derived from the dimensionless groups.
@@ -386,11 +425,14 @@ impl Case {
     }
 
     pub fn geometry(&self) -> Geometry {
-        match (&self.channel, &self.drop) {
-            (Some(c), _) => Geometry::Channel(c.clone()),
-            (None, Some(d)) => Geometry::Drop(d.clone()),
+        match (&self.channel, &self.drop, &self.pipe) {
+            (Some(c), _, _) => Geometry::Channel(c.clone()),
+            (None, Some(d), _) => Geometry::Drop(d.clone()),
+            (None, None, Some(p)) => Geometry::Pipe(p.clone()),
             // validate() guarantees exactly one; keep a channel-shaped fallback total.
-            (None, None) => Geometry::Channel(ChannelGeometry { length: 1.0, height: 1.0, body_force: 0.0 }),
+            (None, None, None) => {
+                Geometry::Channel(ChannelGeometry { length: 1.0, height: 1.0, body_force: 0.0 })
+            }
         }
     }
 
@@ -423,6 +465,13 @@ impl Case {
                 let eta = (rho * rho * c.body_force * c.height.powi(3) / (8.0 * m.re)).sqrt();
                 let u = rho * c.body_force * c.height.powi(2) / (8.0 * eta);
                 (u, c.height, eta, [c.body_force, 0.0], u, 0.01)
+            }
+            Geometry::Pipe(p) => {
+                // Re = ρUR/η with U = ρFR²/(4η), the steady Newtonian centreline speed (a pipe's
+                // Poiseuille flow): η = √(ρ²FR³/(4Re)).
+                let eta = (rho * rho * p.body_force * p.radius.powi(3) / (4.0 * m.re)).sqrt();
+                let u = rho * p.body_force * p.radius.powi(2) / (4.0 * eta);
+                (u, p.radius, eta, [p.body_force, 0.0], u, 0.01)
             }
             Geometry::Drop(d) => {
                 let u = (d.velocity[0].powi(2) + d.velocity[1].powi(2)).sqrt();
@@ -534,13 +583,49 @@ impl Case {
             return Err(invalid("discretisation.h_over_spacing", hr, "must lie in [0.5, 2]"));
         }
         let support = Quintic::SUPPORT * hr * r0;
+        let tables = [self.channel.is_some(), self.drop.is_some(), self.pipe.is_some()];
+        match tables.iter().filter(|t| **t).count() {
+            0 => {
+                return Err(invalid(
+                    "channel",
+                    "missing",
+                    "a case needs a [channel], [drop] or [pipe] table",
+                ));
+            }
+            1 => {}
+            _ => return Err(invalid("channel", "several geometry tables", "a case has one geometry table")),
+        }
+        if let Some(p) = &self.pipe {
+            positive("pipe.radius", p.radius)?;
+            positive("pipe.length", p.length)?;
+            positive("pipe.body_force", p.body_force)?;
+            if p.radius < 8.0 * r0 - 1e-9 {
+                return Err(invalid(
+                    "discretisation.spacing",
+                    r0,
+                    format!("too coarse: the pipe radius {} needs at least 8 spacings", p.radius),
+                ));
+            }
+            for (key, len) in [("pipe.radius", p.radius), ("pipe.length", p.length)] {
+                let n = len / r0;
+                if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+                    return Err(invalid(
+                        key,
+                        len,
+                        format!("must be a whole number of spacings (r0 = {r0}); it is {n:.4}"),
+                    ));
+                }
+            }
+            if p.length < 2.0 * support {
+                return Err(invalid(
+                    "pipe.length",
+                    p.length,
+                    format!("must be at least twice the kernel support 3h = {support:.4} m"),
+                ));
+            }
+        }
         match (&self.channel, &self.drop) {
-            (Some(_), Some(_)) => {
-                return Err(invalid("channel", "[channel] and [drop]", "a case has one geometry, not both"));
-            }
-            (None, None) => {
-                return Err(invalid("channel", "missing", "a case needs a [channel] or a [drop] table"));
-            }
+            (Some(_), Some(_)) | (None, None) => {}
             (Some(c), None) => {
                 positive("channel.height", c.height)?;
                 positive("channel.length", c.length)?;
@@ -600,6 +685,16 @@ impl Case {
                         "the drop must start above the plate (centre y − D/2 ≥ r0)",
                     ));
                 }
+                if d.symmetry == Symmetry::Axisymmetric && (d.centre[0] != 0.0 || d.velocity[0] != 0.0) {
+                    return Err(invalid(
+                        "drop.symmetry",
+                        d.symmetry,
+                        format!(
+                            "an axisymmetric drop lies on the axis x = 0: centre and velocity need x = 0 (they are {:?}, {:?})",
+                            d.centre, d.velocity
+                        ),
+                    ));
+                }
                 if d.centre[0].abs() + radius > d.plate_half_width {
                     return Err(invalid(
                         "drop.centre",
@@ -609,10 +704,13 @@ impl Case {
                 }
             }
         }
-        let area = match (&self.channel, &self.drop) {
-            (Some(c), _) => c.length * c.height,
-            (_, Some(d)) => std::f64::consts::PI * 0.25 * d.diameter * d.diameter,
-            _ => 0.0,
+        let area = match self.geometry() {
+            Geometry::Channel(c) => c.length * c.height,
+            Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => {
+                std::f64::consts::PI * 0.125 * d.diameter * d.diameter
+            }
+            Geometry::Drop(d) => std::f64::consts::PI * 0.25 * d.diameter * d.diameter,
+            Geometry::Pipe(p) => p.length * p.radius,
         };
         let particles = area / (r0 * r0);
         if !particles.is_finite() || particles > MAX_PARTICLES {

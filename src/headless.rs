@@ -173,6 +173,7 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
     write_probe(&mut probe_csv, &first).map_err(io)?;
     let channel_height = match case.geometry() {
         Geometry::Channel(c) => Some(c.height),
+        Geometry::Pipe(p) => Some(p.radius),
         Geometry::Drop(_) => None,
     };
     let mut profile_csv = match channel_height {

@@ -1,4 +1,5 @@
 //! Probes of the simulated flow and the analytical solutions they are compared with.
 
 pub mod analytical;
+pub mod pipe;
 pub mod probes;

@@ -1,18 +1,18 @@
 //! What a run measures: point values and profiles in the channel, width and centroid of the drop.
 
 use super::analytical::{Channel, LineReference};
+use super::pipe::Pipe;
 use crate::case::{Case, Geometry};
 use crate::sph::neighbours::NeighbourList;
 use crate::sph::team::Team;
-use crate::sph::{Constitutive, Real, Rheology, Solver};
+use crate::sph::{Constitutive, Image, Real, Rheology, Solver};
 use glam::{DMat2, DVec2};
 
-/// Shepard interpolation of (u, τ) at `point` from the fluid and its mirrors:
-/// A(x) = Σ_j V_j A_j W(x − x_j) / Σ_j V_j W(x − x_j).
-pub fn interpolate(solver: &Solver, mirrors: &[(DVec2, DVec2, DMat2)], point: DVec2) -> (DVec2, DMat2) {
+/// Shepard interpolation of (u, τ) at `point` from the fluid and its images beyond walls and the
+/// axis: A(x) = Σ_j V_j A_j W(x − x_j) / Σ_j V_j W(x − x_j).
+pub fn interpolate(solver: &Solver, mirrors: &[Image], point: DVec2) -> (DVec2, DMat2) {
     let k = solver.params.kernel;
     let periodic = solver.params.periodic;
-    let rho0 = solver.params.eos.rho0;
     let s = &solver.state;
     let (mut den, mut v, mut tau) = (0.0, DVec2::ZERO, DMat2::ZERO);
     let mut add = |x: DVec2, vol: Real, v_j: DVec2, tau_j: DMat2| {
@@ -26,16 +26,16 @@ pub fn interpolate(solver: &Solver, mirrors: &[(DVec2, DVec2, DMat2)], point: DV
         }
     };
     for i in 0..s.len() {
-        add(s.x[i], solver.mass / s.rho[i], s.v[i], s.tau[i]);
+        add(s.x[i], solver.volume(i), s.v[i], s.tau[i]);
     }
-    for &(x, v_m, tau_m) in mirrors {
-        add(x, solver.mass / rho0, v_m, tau_m);
+    for m in mirrors {
+        add(m.x, m.volume, m.v, m.tau);
     }
     if den > 0.0 { (v / den, tau * (1.0 / den)) } else { (DVec2::ZERO, DMat2::ZERO) }
 }
 
 /// Averages interpolated values along x at height y, over the lattice columns of a channel.
-fn channel_line_average(solver: &Solver, mirrors: &[(DVec2, DVec2, DMat2)], y: Real) -> (DVec2, DMat2) {
+fn channel_line_average(solver: &Solver, mirrors: &[Image], y: Real) -> (DVec2, DMat2) {
     let (length, r0) = match solver.params.periodic {
         Some(p) => (p.length, solver.params.spacing),
         None => (0.0, 1.0),
@@ -58,26 +58,39 @@ pub enum Reference {
     OldroydB(Channel),
     /// 1-D method of lines (no analytical transient exists for PTT).
     Line(Box<LineReference>),
+    /// Pipe start-up, Oldroyd-B or Newtonian: the Bessel-mode sum (Waters & King's pipe case).
+    Pipe(Box<Pipe>),
 }
 
 impl Reference {
     pub fn for_case(case: &Case) -> Option<Reference> {
-        let Geometry::Channel(g) = case.geometry() else {
-            return None;
-        };
         let p = case.physics();
-        let channel = Channel {
-            height: g.height,
-            body_force: g.body_force,
-            density: case.fluid.density,
-            rheology: Rheology {
-                model: case.constitutive(),
-                eta_s: p.eta_s,
-                eta_p: p.eta_p,
-                lambda: p.lambda,
-                epsilon: p.epsilon,
-            },
+        let rheology = Rheology {
+            model: case.constitutive(),
+            eta_s: p.eta_s,
+            eta_p: p.eta_p,
+            lambda: p.lambda,
+            epsilon: p.epsilon,
         };
+        let g = match case.geometry() {
+            Geometry::Channel(g) => g,
+            // No exact transient exists for PTT in a pipe (its steady state: `Pipe::steady_u`).
+            Geometry::Pipe(g) => {
+                return matches!(case.constitutive(), Constitutive::Newtonian | Constitutive::OldroydB).then(
+                    || {
+                        Reference::Pipe(Box::new(Pipe::new(
+                            g.radius,
+                            g.body_force,
+                            case.fluid.density,
+                            rheology,
+                        )))
+                    },
+                );
+            }
+            Geometry::Drop(_) => return None,
+        };
+        let channel =
+            Channel { height: g.height, body_force: g.body_force, density: case.fluid.density, rheology };
         Some(match case.constitutive() {
             Constitutive::Newtonian => Reference::Newtonian(channel),
             Constitutive::OldroydB => Reference::OldroydB(channel),
@@ -90,6 +103,7 @@ impl Reference {
             Reference::Newtonian(_) => "Newtonian start-up series (Morris, Fox & Zhu 1997)",
             Reference::OldroydB(_) => "Oldroyd-B start-up (Waters & King 1970)",
             Reference::Line(_) => "1-D method of lines, 200 cells, RK4 (no analytical transient exists)",
+            Reference::Pipe(_) => "pipe start-up, 2000 Bessel modes (Waters & King 1970)",
         }
     }
 
@@ -106,6 +120,7 @@ impl Reference {
             Reference::Newtonian(c) => c.newtonian_u(y, t),
             Reference::OldroydB(c) => c.oldroyd_b_u(y, t),
             Reference::Line(l) => l.u(y),
+            Reference::Pipe(p) => p.start_up_u(y, t),
         }
     }
 
@@ -132,9 +147,20 @@ impl ProbeRow {
 
 /// Channel probes at point 1 (y = L/4) and point 2 (centreline y = L/2).
 pub fn channel_probes(solver: &Solver, height: Real, reference: Option<&Reference>) -> ProbeRow {
+    line_probes(solver, 0.25 * height, 0.5 * height, reference)
+}
+
+/// Pipe probes with the channel's names: point 2 on the axis (r = 0), point 1 at r = R/2; there
+/// u is the axial velocity, v the radial one and τ_xy = τ_rz.
+pub fn pipe_probes(solver: &Solver, radius: Real, reference: Option<&Reference>) -> ProbeRow {
+    line_probes(solver, 0.5 * radius, 0.0, reference)
+}
+
+/// Probes at heights y₁ (point 1) and y₂ (point 2), each averaged along the periodic x.
+fn line_probes(solver: &Solver, y1: Real, y2: Real, reference: Option<&Reference>) -> ProbeRow {
     let mirrors = solver.mirrors();
-    let (v2, tau2) = channel_line_average(solver, &mirrors, 0.5 * height);
-    let (_, tau1) = channel_line_average(solver, &mirrors, 0.25 * height);
+    let (v2, tau2) = channel_line_average(solver, &mirrors, y2);
+    let (_, tau1) = channel_line_average(solver, &mirrors, y1);
     let mut values = vec![
         ("t", solver.time),
         ("u_p2", v2.x),
@@ -143,8 +169,8 @@ pub fn channel_probes(solver: &Solver, height: Real, reference: Option<&Referenc
         ("v_p2", v2.y),
     ];
     if let Some(r) = reference {
-        values.push(("u_p2_ref", r.u(0.5 * height, solver.time)));
-        if let Some(t1) = r.tau_xy(0.25 * height) {
+        values.push(("u_p2_ref", r.u(y2, solver.time)));
+        if let Some(t1) = r.tau_xy(y1) {
             values.push(("tau_xy_p1_ref", t1));
         }
     }
@@ -154,7 +180,15 @@ pub fn channel_probes(solver: &Solver, height: Real, reference: Option<&Referenc
 
 /// Drop probes: extents, centroid height and vertical velocity, kinetic energy, and the width of the
 /// drop's body (its largest cluster) beside the x-extent of every particle.
+///
+/// A round (axisymmetric) drop reports r = x ≥ 0 in place of x: `width` and `body_width` are twice
+/// the largest r of the fluid and of the body, `diameter` the benchmark's spreading diameter
+/// (`body_width` + r₀: the surface lies half a spacing beyond the outermost centres); the centroid
+/// and mean velocity are mass-weighted and lie on the axis (cx = vx = 0).
 pub fn drop_probes(solver: &Solver) -> ProbeRow {
+    if solver.params.axisymmetry.is_some() {
+        return round_drop_probes(solver);
+    }
     let s = &solver.state;
     let n = s.len() as Real;
     let body = largest_cluster(&s.x, solver.params.kernel.radius());
@@ -185,6 +219,40 @@ pub fn drop_probes(solver: &Solver) -> ProbeRow {
         ("y_min", lo.y),
         ("body_width", body_hi - body_lo),
         ("shed", shed as Real),
+    ];
+    push_indicators(solver, &mut values);
+    ProbeRow { values }
+}
+
+fn round_drop_probes(solver: &Solver) -> ProbeRow {
+    let s = &solver.state;
+    let body = largest_cluster(&s.x, solver.params.kernel.radius());
+    let body_r = s.x.iter().zip(&body).filter(|(_, b)| **b).fold(0.0, |r: Real, (x, _)| r.max(x.x));
+    let shed = body.iter().filter(|in_body| !**in_body).count();
+    let (lo, hi) =
+        s.x.iter().fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        });
+    let mass = solver.total_mass();
+    let m = |i: usize| solver.particle_mass(i);
+    let cy = (0..s.len()).map(|i| m(i) * s.x[i].y).sum::<Real>() / mass;
+    let vy = (0..s.len()).map(|i| m(i) * s.v[i].y).sum::<Real>() / mass;
+    let ke: Real = (0..s.len()).map(|i| 0.5 * m(i) * s.v[i].length_squared()).sum();
+    let mut values = vec![
+        ("t", solver.time),
+        ("width", 2.0 * hi.x),
+        ("height", hi.y - lo.y),
+        ("cx", 0.0),
+        ("cy", cy),
+        ("vx", 0.0),
+        ("vy", vy),
+        ("ke", ke),
+        ("x_min", lo.x),
+        ("x_max", hi.x),
+        ("y_min", lo.y),
+        ("body_width", 2.0 * body_r),
+        ("shed", shed as Real),
+        ("diameter", 2.0 * body_r + solver.params.spacing),
     ];
     push_indicators(solver, &mut values);
     ProbeRow { values }
@@ -229,11 +297,13 @@ fn push_indicators(solver: &Solver, values: &mut Vec<(&'static str, Real)>) {
 pub fn probes(case: &Case, solver: &Solver, reference: Option<&Reference>) -> ProbeRow {
     match case.geometry() {
         Geometry::Channel(c) => channel_probes(solver, c.height, reference),
+        Geometry::Pipe(p) => pipe_probes(solver, p.radius, reference),
         Geometry::Drop(_) => drop_probes(solver),
     }
 }
 
-/// One channel profile: rows (y, u, τ_xy, τ_xx, τ_yy) at `n + 1` heights from wall to wall.
+/// One channel profile: rows (y, u, τ_xy, τ_xx, τ_yy) at `n + 1` heights from wall to wall (a
+/// pipe's: from the axis y = r = 0 to the wall y = R).
 pub fn channel_profile(solver: &Solver, height: Real, n: usize) -> Vec<[Real; 5]> {
     let mirrors = solver.mirrors();
     (0..=n)

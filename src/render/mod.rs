@@ -77,6 +77,11 @@ pub fn view_box(case: &Case) -> (DVec2, DVec2) {
             let pad = 0.02 * c.height;
             (DVec2::new(0.0, -pad), DVec2::new(c.length, c.height + pad))
         }
+        // The whole diameter: the simulated half r = y ≥ 0 and its mirror image.
+        Geometry::Pipe(p) => {
+            let pad = 0.04 * p.radius;
+            (DVec2::new(0.0, -p.radius - pad), DVec2::new(p.length, p.radius + pad))
+        }
         Geometry::Drop(d) => {
             let top = d.centre[1] + 0.6 * d.diameter;
             let half = (2.5 * d.diameter).max(0.7 * top);

@@ -51,9 +51,32 @@ impl Rheology {
         if !self.has_polymer() {
             return DMat2::ZERO;
         }
+        self.plane_rate(k, tau, self.f(tau.x_axis.x + tau.y_axis.y))
+    }
+
+    /// S11 in the meridian plane of an axisymmetric flow: the plane block as [`Self::stress_rate`]
+    /// but with f of the whole trace τ_rr + τ_zz + τ_θθ, and the hoop component
+    /// Dτ_θθ/Dt = 2k_θθ τ_θθ + (η_p/λ₁) 2k_θθ − (f/λ₁) τ_θθ, k_θθ = v_r/r.
+    pub fn axisymmetric_stress_rate(
+        &self,
+        k: DMat2,
+        k_hoop: Real,
+        tau: DMat2,
+        tau_hoop: Real,
+    ) -> (DMat2, Real) {
+        if !self.has_polymer() {
+            return (DMat2::ZERO, 0.0);
+        }
+        let f = self.f(tau.x_axis.x + tau.y_axis.y + tau_hoop);
+        let hoop = 2.0 * k_hoop * tau_hoop + 2.0 * k_hoop * (self.eta_p / self.lambda)
+            - tau_hoop * (f / self.lambda);
+        (self.plane_rate(k, tau, f), hoop)
+    }
+
+    /// kτ + τkᵀ + (η_p/λ₁) γ̇ − (f/λ₁) τ for a given f.
+    fn plane_rate(&self, k: DMat2, tau: DMat2, f: Real) -> DMat2 {
         let gamma_dot = k + k.transpose();
-        k * tau + tau * k.transpose() + gamma_dot * (self.eta_p / self.lambda)
-            - tau * (self.f(tau.x_axis.x + tau.y_axis.y) / self.lambda)
+        k * tau + tau * k.transpose() + gamma_dot * (self.eta_p / self.lambda) - tau * (f / self.lambda)
     }
 }
 
@@ -120,6 +143,27 @@ mod tests {
         let tau = integrate(&r, simple_shear(3.0), 40.0, 40_000).y_axis.x;
         let lhs = (1.0 + 2.0 * r.epsilon * r.lambda.powi(2) * tau * tau / r.eta_p.powi(2)) * tau;
         assert!((lhs - r.eta_p * 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn hoop_component_matches_the_plane_diagonal_under_the_same_stretch() {
+        // Biaxial stretching in the meridian plane (k_rr = k_θθ = ȧ, k_zz = −2ȧ) is symmetric
+        // between r and θ, so τ_θθ must follow τ_rr exactly; a fluid at rest with τ_θθ alone relaxes
+        // as dτ/dt = −fτ/λ₁ with f of the whole trace.
+        let r =
+            Rheology { model: Constitutive::PttLinear, eta_s: 0.1, eta_p: 0.9, lambda: 0.5, epsilon: 0.3 };
+        let a = 0.7;
+        let k = DMat2::from_diagonal(glam::DVec2::new(a, -2.0 * a));
+        let (mut tau, mut hoop) = (DMat2::ZERO, 0.0);
+        let dt = 1e-4;
+        for _ in 0..5000 {
+            let (d, dh) = r.axisymmetric_stress_rate(k, a, tau, hoop);
+            tau += d * dt;
+            hoop += dh * dt;
+        }
+        assert!(hoop > 0.1 && (hoop - tau.x_axis.x).abs() < 1e-12 * hoop, "{hoop} vs {}", tau.x_axis.x);
+        let (_, dh) = r.axisymmetric_stress_rate(DMat2::ZERO, 0.0, DMat2::ZERO, 2.0);
+        assert!((dh + r.f(2.0) * 2.0 / r.lambda).abs() < 1e-12);
     }
 
     #[test]

@@ -11,6 +11,7 @@
 //! This module depends on glam and rayon only: no UI, no files.
 
 pub mod artificial_stress;
+pub mod axisymmetric;
 pub mod constitutive;
 pub mod eos;
 pub mod kernel;
@@ -23,12 +24,13 @@ pub mod walls;
 pub type Real = f64;
 
 pub use artificial_stress::ArtificialStress;
+pub use axisymmetric::Axisymmetry;
 pub use constitutive::{Constitutive, Rheology};
 pub use eos::Eos;
 pub use kernel::Quintic;
 pub use neighbours::PeriodicX;
 pub use solver::{
-    Divergence, FluidState, Guard, Indicators, Params, Quantity, Solver, StageTimings, WallStress,
+    Divergence, FluidState, Guard, Image, Indicators, Params, Quantity, Solver, StageTimings, WallStress,
 };
 pub use walls::Wall;
 

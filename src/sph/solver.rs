@@ -11,6 +11,7 @@
 //! step's velocity gradient.
 
 use super::artificial_stress::{ArtificialStress, PairFactor, PairWeight};
+use super::axisymmetric::Axisymmetry;
 use super::constitutive::Rheology;
 use super::eos::Eos;
 use super::kernel::Quintic;
@@ -47,6 +48,8 @@ pub struct Params {
     /// Monaghan's artificial viscosity α (0: none).
     pub artificial_viscosity: Real,
     pub periodic: Option<PeriodicX>,
+    /// The meridian plane of an axisymmetric flow; `None` for a planar one.
+    pub axisymmetry: Option<Axisymmetry>,
     pub walls: Vec<Wall>,
     /// How the wall dummies get their polymer stress.
     pub wall_stress: WallStress,
@@ -109,7 +112,8 @@ impl Guard {
 }
 
 /// The evolving state: the fluid particles, and the wall dummies' polymer stress when it is
-/// integrated ([`WallStress::Constitutive`]; empty otherwise).
+/// integrated ([`WallStress::Constitutive`]; empty otherwise). Axisymmetric runs add each
+/// particle's hoop stress τ_θθ and its fixed ring mass (both empty in planar runs).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FluidState {
     pub x: Vec<DVec2>,
@@ -117,6 +121,9 @@ pub struct FluidState {
     pub rho: Vec<Real>,
     pub tau: Vec<DMat2>,
     pub wall_tau: Vec<DMat2>,
+    pub tau_hoop: Vec<Real>,
+    /// M_i = 2π r_i ρ_i A_i [kg], fixed.
+    pub ring_mass: Vec<Real>,
 }
 
 impl FluidState {
@@ -196,14 +203,32 @@ impl FluidState {
             tau + rheology.stress_rate(k, half) * dt
         };
         let (fluid, wall) = sums.split_at(self.x.len());
-        let Self { rho, tau, wall_tau, .. } = self;
-        let fluid_leaves = rho.chunks_mut(LEAF).zip(tau.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
-        team.for_each(fluid_leaves, |((rho, tau), sums)| {
-            for ((rho, tau), t) in rho.iter_mut().zip(tau).zip(sums) {
-                *rho += t.drho * dt;
-                *tau = midpoint(t.k, *tau);
-            }
-        });
+        let Self { rho, tau, tau_hoop, wall_tau, .. } = self;
+        if tau_hoop.is_empty() {
+            let fluid_leaves = rho.chunks_mut(LEAF).zip(tau.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
+            team.for_each(fluid_leaves, |((rho, tau), sums)| {
+                for ((rho, tau), t) in rho.iter_mut().zip(tau).zip(sums) {
+                    *rho += t.drho * dt;
+                    *tau = midpoint(t.k, *tau);
+                }
+            });
+        } else {
+            // The same midpoint rule on (τ, τ_θθ) together.
+            let rate = |t: &PairSums, tau, hoop| rheology.axisymmetric_stress_rate(t.k, t.hoop, tau, hoop);
+            let fluid_leaves = rho
+                .chunks_mut(LEAF)
+                .zip(tau.chunks_mut(LEAF))
+                .zip(tau_hoop.chunks_mut(LEAF))
+                .zip(fluid.chunks(LEAF));
+            team.for_each(fluid_leaves, |(((rho, tau), hoop), sums)| {
+                for (((rho, tau), hoop), t) in rho.iter_mut().zip(tau).zip(hoop).zip(sums) {
+                    *rho += t.drho * dt;
+                    let (d, dh) = rate(t, *tau, *hoop);
+                    let (d, dh) = rate(t, *tau + d * (0.5 * dt), *hoop + dh * (0.5 * dt));
+                    (*tau, *hoop) = (*tau + d * dt, *hoop + dh * dt);
+                }
+            });
+        }
         team.for_each(wall_tau.chunks_mut(LEAF).zip(wall.chunks(LEAF)), |(wall_tau, sums)| {
             for (tau, t) in wall_tau.iter_mut().zip(sums) {
                 // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
@@ -311,6 +336,15 @@ struct Scratch {
     art: Vec<DMat2>,
     /// For each mirror: (fluid source, wall); fixed between neighbour rebuilds.
     mirror_of: Vec<(usize, usize)>,
+    /// For each axis ghost: the particle it reflects (fluid, dummy or mirror); fixed between
+    /// neighbour rebuilds. Empty in planar runs.
+    ghost_of: Vec<usize>,
+    /// Plane mass μ of every particle (axisymmetric runs only; planar ones use the one mass).
+    mu: Vec<Real>,
+    /// The hoop force per unit mass of every fluid particle (axisymmetric runs only).
+    hoop_force: Vec<DVec2>,
+    /// p′/ρ² of every particle, p′ = p − p_b (axisymmetric runs only).
+    p_acoustic_rho2: Vec<Real>,
     neighbours: NeighbourList,
     /// Fluid positions at the last neighbour rebuild.
     built_at: Vec<DVec2>,
@@ -329,8 +363,11 @@ struct PairSums {
     drho: Real,
     /// Distance to the nearest fluid neighbour (∞ when it has none; for fluid particles only).
     nearest: Real,
-    /// −Σ_j Π_ij ∇_i W_ij, the artificial viscosity's acceleration over m (see [`Pairs`]).
+    /// −Σ_j Π_ij ∇_i W_ij, the artificial viscosity's acceleration over m (see [`Pairs`]); in
+    /// axisymmetric runs with the plane masses inside the sum, so the acceleration itself.
     viscous: DVec2,
+    /// k_θθ = v_r/r (axisymmetric runs; zero otherwise and on the wall dummies).
+    hoop: Real,
 }
 
 /// Kernel values of one pair, computed once per evaluation and used by every pass.
@@ -414,23 +451,63 @@ impl Solver {
         n as Real / s.n_fluid.max(1) as Real
     }
 
-    /// Total fluid mass [kg/m].
+    /// Total fluid mass: [kg/m] planar, [kg] axisymmetric (the sum of the ring masses).
     pub fn total_mass(&self) -> Real {
-        self.mass * self.n_fluid() as Real
+        match self.params.axisymmetry {
+            None => self.mass * self.n_fluid() as Real,
+            Some(_) => self.state.ring_mass.iter().sum(),
+        }
     }
 
-    /// Mirror particles of the current state: (position, velocity, τ), for interpolation.
-    pub fn mirrors(&self) -> Vec<(DVec2, DVec2, DMat2)> {
+    /// Mass of fluid particle i: [kg/m] planar, its ring mass [kg] axisymmetric.
+    pub fn particle_mass(&self, i: usize) -> Real {
+        match self.params.axisymmetry {
+            None => self.mass,
+            Some(_) => self.state.ring_mass[i],
+        }
+    }
+
+    /// Area of fluid particle i in the plane of the run, m/ρ (axisymmetric: μ/ρ with the plane
+    /// mass μ = M/(2πr̃)) [m²].
+    pub fn volume(&self, i: usize) -> Real {
         let s = &self.state;
-        let sources =
-            Team::scope(|team| mirror_sources(team, &self.params.walls, &s.x, self.params.kernel.radius()));
-        sources
+        match self.params.axisymmetry {
+            None => self.mass / s.rho[i],
+            Some(axis) => axis.plane_mass(s.ring_mass[i], s.x[i]) / s.rho[i],
+        }
+    }
+
+    /// The images of the fluid within the kernel's reach of a wall or of the axis, for
+    /// interpolation: wall mirrors (v_m = 2v_o − v, τ copied, with the volume m/ρ₀) and, in
+    /// axisymmetric runs, the axis ghosts of the fluid and of those mirrors (v and τ reflected).
+    pub fn mirrors(&self) -> Vec<Image> {
+        let s = &self.state;
+        let reach = self.params.kernel.radius();
+        let sources = Team::scope(|team| mirror_sources(team, &self.params.walls, &s.x, reach));
+        let mut images: Vec<Image> = sources
             .into_iter()
             .map(|(i, w)| {
                 let wall = &self.params.walls[w];
-                (wall.reflect(s.x[i]), wall.mirror_velocity(s.v[i]), s.tau[i])
+                let volume = match self.params.axisymmetry {
+                    None => self.mass / self.params.eos.rho0,
+                    Some(_) => self.volume(i),
+                };
+                Image { x: wall.reflect(s.x[i]), v: wall.mirror_velocity(s.v[i]), tau: s.tau[i], volume }
             })
-            .collect()
+            .collect();
+        if let Some(axis) = self.params.axisymmetry {
+            let fluid =
+                (0..s.len()).map(|i| Image { x: s.x[i], v: s.v[i], tau: s.tau[i], volume: self.volume(i) });
+            let near: Vec<Image> =
+                fluid.chain(images.iter().copied()).filter(|m| axis.radius(m.x) < reach).collect();
+            images.extend(near.into_iter().map(|m| Image {
+                x: axis.reflect(m.x),
+                v: axis.reflect(m.v),
+                tau: axis.reflect_tensor(m.tau),
+                volume: m.volume,
+            }));
+        }
+        images
     }
 
     /// Advances one time step by kick–drift–kick:
@@ -486,6 +563,15 @@ impl Solver {
     }
 }
 
+/// A particle image beyond a wall or the axis: position, velocity, polymer stress and area.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Image {
+    pub x: DVec2,
+    pub v: DVec2,
+    pub tau: DMat2,
+    pub volume: Real,
+}
+
 /// (fluid particle, wall) for every fluid particle within `reach` of a wall, in a fixed order.
 fn mirror_sources(team: &Team, walls: &[Wall], x: &[DVec2], reach: Real) -> Vec<(usize, usize)> {
     let sources = |c: usize| {
@@ -521,6 +607,10 @@ fn locate(
     let reach = params.kernel.radius() + params.skin;
     if rebuild {
         s.mirror_of = mirror_sources(team, &params.walls, &state.x, reach);
+        s.ghost_of = match params.axisymmetry {
+            Some(axis) => ghost_sources(team, params, state, &s.mirror_of, axis, reach),
+            None => Vec::new(),
+        };
     }
     assemble_motion(team, params, mass, state, s);
     let t1 = Instant::now();
@@ -545,15 +635,38 @@ enum Origin<'a> {
     Mirror(usize, &'a Wall),
 }
 
+/// The particles of one evaluation: fluid, wall dummies, wall mirrors, then the axis ghosts of
+/// any of those (axisymmetric runs).
 #[derive(Clone, Copy)]
 struct Layout<'a> {
     n_fluid: usize,
     walls: &'a [Wall],
     mirror_of: &'a [(usize, usize)],
+    ghost_of: &'a [usize],
+    first_ghost: usize,
+    axis: Option<Axisymmetry>,
 }
 
 impl<'a> Layout<'a> {
+    /// The particle n reproduces, and whether it does so as its axis ghost.
+    fn source(&self, n: usize) -> (usize, bool) {
+        match n.checked_sub(self.first_ghost) {
+            Some(g) => (self.ghost_of[g], true),
+            None => (n, false),
+        }
+    }
+
+    /// A reflected copy of a vector or tensor of the source, for a ghost.
+    fn reflected<T>(&self, ghost: bool, value: T, reflect: impl Fn(&Axisymmetry, T) -> T) -> T {
+        match (ghost, &self.axis) {
+            (true, Some(axis)) => reflect(axis, value),
+            _ => value,
+        }
+    }
+
+    /// Where particle n comes from; for an axis ghost, its source's origin.
     fn origin(&self, n: usize) -> Origin<'a> {
+        let n = self.source(n).0;
         if n < self.n_fluid {
             return Origin::Fluid(n);
         }
@@ -568,8 +681,42 @@ impl<'a> Layout<'a> {
         Origin::Mirror(i, &self.walls[w])
     }
 
-    fn new(params: &'a Params, n_fluid: usize, mirror_of: &'a [(usize, usize)]) -> Self {
-        Self { n_fluid, walls: &params.walls, mirror_of }
+    fn new(
+        params: &'a Params,
+        n_fluid: usize,
+        mirror_of: &'a [(usize, usize)],
+        ghost_of: &'a [usize],
+    ) -> Self {
+        let n_wall: usize = params.walls.iter().map(|w| w.particles.len()).sum();
+        Self {
+            n_fluid,
+            walls: &params.walls,
+            mirror_of,
+            ghost_of,
+            first_ghost: n_fluid + n_wall + mirror_of.len(),
+            axis: params.axisymmetry,
+        }
+    }
+
+    /// Position and velocity of particle n: the fluid's, a dummy's (at rest with its wall), a
+    /// mirror's (§3.1: mirrored position, v_m = 2v_o − v_i), or the reflection of a ghost's source.
+    fn motion(&self, n: usize, state: &FluidState) -> (DVec2, DVec2) {
+        let (x, v) = match self.origin(n) {
+            Origin::Fluid(i) => (state.x[i], state.v[i]),
+            Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
+            Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
+        };
+        let ghost = self.source(n).1;
+        (self.reflected(ghost, x, Axisymmetry::reflect), self.reflected(ghost, v, Axisymmetry::reflect))
+    }
+
+    /// Plane mass μ of particle n in an axisymmetric run: M/(2πr̃) for the fluid, its source's for
+    /// a mirror or a ghost (a reflection keeps ρA), ρ₀r₀² (= m) for a dummy.
+    fn plane_mass(&self, n: usize, state: &FluidState, mass: Real, axis: &Axisymmetry) -> Real {
+        match self.origin(n) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => axis.plane_mass(state.ring_mass[i], state.x[i]),
+            Origin::Wall(..) => mass,
+        }
     }
 
     /// ρ of particle n: the fluid's, ρ₀ on the wall dummies, the source's on a mirror.
@@ -581,43 +728,81 @@ impl<'a> Layout<'a> {
     }
 
     /// Velocity gradient k of particle n from the pair sums of the fluid and the dummies; a mirror
-    /// takes the reflected gradient of its source, k_m = −k_i R.
+    /// takes the reflected gradient of its source, k_m = −k_i R, and an axis ghost R k R.
     fn velocity_gradient(&self, n: usize, sums: &[PairSums]) -> DMat2 {
-        match self.origin(n) {
+        let (source, ghost) = self.source(n);
+        let k = match self.origin(source) {
             Origin::Mirror(i, _) => Wall::mirror_gradient(sums[i].k),
-            _ => sums[n].k,
-        }
+            _ => sums[source].k,
+        };
+        self.reflected(ghost, k, Axisymmetry::reflect_tensor)
     }
 }
 
-/// Lays out what the kinematics pass reads of fluid, wall dummies and the current mirror set:
-/// positions, velocities, ρ and m/ρ. Mirrors (§3.1) sit at the mirrored position with
-/// v_m = 2v_o − v_i and the source's ρ; dummies at rest with ρ₀.
+/// Lays out what the kinematics pass reads of fluid, wall dummies, the current mirror set and
+/// the axis ghosts: positions, velocities, ρ and the area m/ρ (axisymmetric: μ/ρ, with the plane
+/// masses μ). Mirrors (§3.1) and ghosts take their source's ρ; dummies are at rest with ρ₀.
 fn assemble_motion(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
     s.n_fluid = state.len();
     s.n_wall = params.walls.iter().map(|w| w.particles.len()).sum();
-    let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
-    let n = s.n_fluid + s.n_wall + s.mirror_of.len();
+    let n = s.n_fluid + s.n_wall + s.mirror_of.len() + s.ghost_of.len();
     s.x.resize(n, DVec2::ZERO);
     s.v.resize(n, DVec2::ZERO);
     s.rho.resize(n, 0.0);
     s.volume.resize(n, 0.0);
-    let leaves =
+    let axis = params.axisymmetry;
+    s.mu.resize(if axis.is_some() { n } else { 0 }, 0.0);
+    let layout = Layout::new(params, s.n_fluid, &s.mirror_of, &s.ghost_of);
+    let runs =
         leaves(&mut s.x).zip(s.v.chunks_mut(LEAF)).zip(s.rho.chunks_mut(LEAF)).zip(s.volume.chunks_mut(LEAF));
-    team.for_each(leaves, |((((n0, x), v), rho), volume)| {
+    team.for_each(runs, |((((n0, x), v), rho), volume)| {
         for (n, (((x, v), rho), volume)) in (n0..).zip(x.iter_mut().zip(v).zip(rho).zip(volume)) {
-            (*x, *v) = match layout.origin(n) {
-                Origin::Fluid(i) => (state.x[i], state.v[i]),
-                Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
-                Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
-            };
+            (*x, *v) = layout.motion(n, state);
             *rho = layout.density(n, state, params.eos.rho0);
-            *volume = mass / *rho;
+            *volume = match &axis {
+                None => mass / *rho,
+                Some(axis) => layout.plane_mass(n, state, mass, axis) / *rho,
+            };
         }
     });
+    if let Some(axis) = &axis {
+        team.for_each(leaves(&mut s.mu), |(n0, mu)| {
+            for (n, mu) in (n0..).zip(mu) {
+                *mu = layout.plane_mass(n, state, mass, axis);
+            }
+        });
+        s.hoop_force.resize(s.n_fluid, DVec2::ZERO);
+        s.p_acoustic_rho2.resize(n, 0.0);
+    }
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
 }
+
+/// Every fluid particle, dummy and mirror within `reach` of the axis, in index order: the sources
+/// of the axis ghosts.
+fn ghost_sources(
+    team: &Team,
+    params: &Params,
+    state: &FluidState,
+    mirror_of: &[(usize, usize)],
+    axis: Axisymmetry,
+    reach: Real,
+) -> Vec<usize> {
+    let n_wall: usize = params.walls.iter().map(|w| w.particles.len()).sum();
+    let n = state.len() + n_wall + mirror_of.len();
+    let layout = Layout::new(params, state.len(), mirror_of, &[]);
+    let sources = |c: usize| {
+        let run = c * LEAF..((c + 1) * LEAF).min(n);
+        run.filter(|&n| axis.radius(layout.motion(n, state).0) < reach).collect::<Vec<_>>()
+    };
+    team.map_reduce(0..n.div_ceil(LEAF), sources, Vec::new(), |mut all, run| {
+        all.extend(run);
+        all
+    })
+}
+
+/// A placeholder for the planar momentum pass, which reads no axis.
+const PLANAR: Axisymmetry = Axisymmetry { radial: DVec2::X, min_radius: 1.0 };
 
 /// Pairs per block of the kinematics pass.
 const LANES: usize = 8;
@@ -626,24 +811,47 @@ const LANES: usize = 8;
 /// (kept for the later passes), the velocity gradient, the fluid's Dρ/Dt and the artificial
 /// viscosity's pair sum:
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
+/// Axisymmetric runs take the plane masses μ_j for m_j and add the hoop part −ρ_i v_r/r to S9.
 fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scratch, timings: &mut StageTimings) {
     let t0 = Instant::now();
-    let (neighbours, x, v, rho, volume) = (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume);
+    let (neighbours, x, v, rho, volume, mu) = (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume, &s.mu);
     let h = params.kernel.h;
     let (two_alpha_c_h, eps_h2) = (2.0 * params.artificial_viscosity * params.eos.c * h, 0.01 * h * h);
-    let pairs =
-        Pairs { params, mass, n_fluid: s.n_fluid, neighbours, x, v, rho, volume, two_alpha_c_h, eps_h2 };
+    let n_fluid = s.n_fluid;
+    let pairs = Pairs { params, mass, n_fluid, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 };
     let viscous = two_alpha_c_h > 0.0;
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     s.sums.resize(neighbours.n_targets(), PairSums::default());
     fill_ranges(team, &mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
-        *sums = if viscous {
-            kinematics_of::<true>(i, &pairs, out)
-        } else {
-            kinematics_of::<false>(i, &pairs, out)
+        *sums = match (viscous, params.axisymmetry) {
+            (true, None) => kinematics_of::<true, false>(i, &pairs, out),
+            (false, None) => kinematics_of::<false, false>(i, &pairs, out),
+            (true, Some(axis)) => {
+                hoop_continuity(i, n_fluid, &pairs, axis, kinematics_of::<true, true>(i, &pairs, out))
+            }
+            (false, Some(axis)) => {
+                hoop_continuity(i, n_fluid, &pairs, axis, kinematics_of::<false, true>(i, &pairs, out))
+            }
         };
     });
     timings.kinematics += t0.elapsed();
+}
+
+/// The hoop part of continuity: k_θθ = v_r/r and Dρ_i/Dt −= ρ_i k_θθ for a fluid particle (a
+/// dummy is at rest: k_θθ = 0).
+#[inline]
+fn hoop_continuity(
+    i: usize,
+    n_fluid: usize,
+    pairs: &Pairs,
+    axis: Axisymmetry,
+    mut sums: PairSums,
+) -> PairSums {
+    if i < n_fluid {
+        sums.hoop = axis.hoop_strain_rate(pairs.x[i], pairs.v[i]);
+        sums.drho -= pairs.rho[i] * sums.hoop;
+    }
+    sums
 }
 
 /// What the kinematics pass reads. The artificial viscosity (Monaghan 1992, not in the seed) is
@@ -658,6 +866,8 @@ struct Pairs<'a> {
     v: &'a [DVec2],
     rho: &'a [Real],
     volume: &'a [Real],
+    /// Plane masses μ_j (axisymmetric runs).
+    mu: &'a [Real],
     /// 2αch.
     two_alpha_c_h: Real,
     /// 0.01h².
@@ -668,8 +878,13 @@ struct Pairs<'a> {
 /// at run time), which packs four lanes where baseline x86-64 packs two; there is no fused
 /// multiply-add without `mul_add`, so both versions give the same numbers.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn kinematics_of<const VISCOUS: bool>(i: usize, pairs: &Pairs, out: &mut [PairKernel]) -> PairSums {
-    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, two_alpha_c_h, eps_h2 } = *pairs;
+fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
+    i: usize,
+    pairs: &Pairs,
+    out: &mut [PairKernel],
+) -> PairSums {
+    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 } =
+        *pairs;
     let (kernel, periodic) = (params.kernel, params.periodic);
     let (mut k, mut d_rho, mut r_min, mut viscous) = (DMat2::ZERO, 0.0, Real::INFINITY, DVec2::ZERO);
     let rho_i = rho[i];
@@ -701,39 +916,46 @@ fn kinematics_of<const VISCOUS: bool>(i: usize, pairs: &Pairs, out: &mut [PairKe
             let v_ji = v[j] - v[i];
             let dv = v_ji * volume[j];
             k += DMat2::from_cols(dv * g.x, dv * g.y);
-            d_rho -= mass * v_ji.dot(g);
+            let m_j = if AXISYMMETRIC { mu[j] } else { mass };
+            d_rho -= m_j * v_ji.dot(g);
             // Receding pairs get Π_ij = 0 through min(·, 0), not a branch that would mispredict
             // every other pair.
             if VISCOUS {
-                viscous += g * (q[n] * (-v_ji).dot(DVec2::new(dx[n], dy[n])).min(0.0));
+                let pi = q[n] * (-v_ji).dot(DVec2::new(dx[n], dy[n])).min(0.0);
+                viscous += g * if AXISYMMETRIC { pi * m_j } else { pi };
             }
             if j < nf {
                 r_min = r_min.min(r[n]);
             }
         }
     }
-    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous }
+    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous, hoop: 0.0 }
 }
 
 /// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle, from ρ and τ
 /// after they have advanced: the fluid's, the source's on a mirror, and on a wall dummy ρ₀ with p
 /// (and, with [`WallStress::Shepard`], τ) as Shepard averages over its fluid neighbours (S13):
 /// A_w = Σ_j (m_j/ρ_j) A_j W_wj / Σ_j (m_j/ρ_j) W_wj, the wall-normal normal stress zero.
+/// Axisymmetric runs: the Shepard averages also take the axis ghosts of the fluid, with their
+/// areas and reflected τ, and every fluid particle gets its hoop force.
 fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
     let (eta_s, eos) = (params.rheology.eta_s, params.eos);
     let art = params.artificial_stress;
-    let layout = Layout::new(params, s.n_fluid, &s.mirror_of);
-    let (neighbours, kern, sums) = (&s.neighbours, &s.kern, &s.sums);
+    let layout = Layout::new(params, s.n_fluid, &s.mirror_of, &s.ghost_of);
+    let (neighbours, kern, sums, mu) = (&s.neighbours, &s.kern, &s.sums, &s.mu);
     let wall_values = |n: usize, w: usize| {
         let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
         let base = neighbours.start[n];
         for (k, &j) in neighbours.of(n).iter().enumerate() {
             let j = j as usize;
-            if j < layout.n_fluid {
-                let vw = mass / state.rho[j] * kern[base + k].w;
+            let (source, ghost) = layout.source(j);
+            if source < layout.n_fluid {
+                // The area m/ρ (axisymmetric: μ/ρ) at the advanced ρ.
+                let m_j = if layout.axis.is_some() { mu[j] } else { mass };
+                let vw = m_j / state.rho[source] * kern[base + k].w;
                 den += vw;
-                p += vw * eos.pressure(state.rho[j]);
-                tau += state.tau[j] * vw;
+                p += vw * eos.pressure(state.rho[source]);
+                tau += layout.reflected(ghost, state.tau[source], Axisymmetry::reflect_tensor) * vw;
             }
         }
         let tau = match params.wall_stress {
@@ -743,26 +965,55 @@ fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mu
         };
         (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
     };
-    // (σ/ρ², R) of particle n.
+    // (σ/ρ², R, p′/ρ²) of particle n.
     let stress = |n: usize| {
         let rho = layout.density(n, state, eos.rho0);
-        let (p, tau) = match layout.origin(n) {
+        let (source, ghost) = layout.source(n);
+        let (p, tau) = match layout.origin(source) {
             Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
-            Origin::Wall(..) => wall_values(n, n - layout.n_fluid),
+            Origin::Wall(..) => wall_values(source, source - layout.n_fluid),
         };
+        let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
         let k = layout.velocity_gradient(n, sums);
         let sigma = DMat2::IDENTITY * -p + (k + k.transpose()) * eta_s + tau;
         if sigma == DMat2::ZERO {
             // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
-            return (DMat2::ZERO, DMat2::ZERO);
+            return (DMat2::ZERO, DMat2::ZERO, 0.0);
         }
-        (sigma * (1.0 / (rho * rho)), art.tensor(sigma, p, rho))
+        let inv_rho2 = 1.0 / (rho * rho);
+        (sigma * inv_rho2, art.tensor(sigma, p, rho), (p - eos.p_b) * inv_rho2)
     };
-    team.for_each(leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF)), |((n0, sigma_rho2), r)| {
-        for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
-            (*sigma_rho2, *r) = stress(n);
-        }
-    });
+    let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
+    if params.axisymmetry.is_some() {
+        team.for_each(runs.zip(s.p_acoustic_rho2.chunks_mut(LEAF)), |(((n0, sigma_rho2), r), q)| {
+            for (n, ((sigma_rho2, r), q)) in (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q)) {
+                (*sigma_rho2, *r, *q) = stress(n);
+            }
+        });
+    } else {
+        team.for_each(runs, |((n0, sigma_rho2), r)| {
+            for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
+                (*sigma_rho2, *r, _) = stress(n);
+            }
+        });
+    }
+    if let Some(axis) = params.axisymmetry {
+        team.for_each(leaves(&mut s.hoop_force), |(i0, force)| {
+            for (i, force) in (i0..).zip(force) {
+                *force = hoop_force(&axis, params, state, &sums[i], i);
+            }
+        });
+    }
+}
+
+/// The hoop force per unit mass of fluid particle i (see [`super::axisymmetric`]).
+#[inline]
+fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &PairSums, i: usize) -> DVec2 {
+    let (rho, eta_s) = (state.rho[i], params.rheology.eta_s);
+    let deviator = (sums.k + sums.k.transpose()) * eta_s + state.tau[i];
+    let hoop_deviator = 2.0 * eta_s * sums.hoop + state.tau_hoop[i];
+    let p_acoustic = params.eos.pressure(rho) - params.eos.p_b;
+    axis.hoop_acceleration(state.x[i], rho, deviator, hoop_deviator, p_acoustic)
 }
 
 /// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F of fluid particle
@@ -772,23 +1023,42 @@ fn acceleration<'a>(params: &'a Params, mass: Real, s: &'a Scratch) -> impl Fn(u
     let pair_factor = art
         .is_active()
         .then(|| PairFactor::new(params.pair_weight, params.kernel.w(params.spacing), art.coefficient()));
-    move |i| (momentum_of(i, s, pair_factor) + s.sums[i].viscous) * mass + params.body_force
+    move |i| match params.axisymmetry {
+        Some(axis) => {
+            momentum_of::<true>(i, s, pair_factor, axis)
+                + s.sums[i].viscous
+                + s.hoop_force[i]
+                + params.body_force
+        }
+        None => {
+            (momentum_of::<false>(i, s, pair_factor, PLANAR) + s.sums[i].viscous) * mass + params.body_force
+        }
+    }
 }
 
 /// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij of S10 for target i; also compiled
 /// for AVX2, as [`kinematics_of`]. `pair_factor` gives F_ij where there is artificial stress.
+/// Axisymmetric runs take the plane mass μ_j into the sum (planar ones multiply by m outside).
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn momentum_of(i: usize, s: &Scratch, pair_factor: Option<PairFactor>) -> DVec2 {
+fn momentum_of<const AXISYMMETRIC: bool>(
+    i: usize,
+    s: &Scratch,
+    pair_factor: Option<PairFactor>,
+    axis: Axisymmetry,
+) -> DVec2 {
     let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
     let base = neighbours.start[i];
     let mut acc = DVec2::ZERO;
     for (n, &j) in neighbours.of(i).iter().enumerate() {
         let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
         let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
+        if AXISYMMETRIC {
+            m_ij -= DMat2::IDENTITY * ((axis.pair_weight(s.x[i], s.x[j]) - 1.0) * s.p_acoustic_rho2[j]);
+        }
         if let Some(factor) = pair_factor {
             m_ij += (art[i] + art[j]) * factor.of(w);
         }
-        acc += m_ij * g;
+        acc += if AXISYMMETRIC { (m_ij * g) * s.mu[j] } else { m_ij * g };
     }
     acc
 }

@@ -133,7 +133,7 @@ pub fn sample(case: &Case, solver: &Solver, reference: Option<&Reference>) -> Sa
             velocity: row.get("vy").unwrap_or_default(),
             ..Sample::default()
         },
-        Geometry::Channel(_) => Sample {
+        Geometry::Channel(_) | Geometry::Pipe(_) => Sample {
             t: solver.time,
             width: 0.0,
             velocity: row.get("u_p2").unwrap_or_default(),

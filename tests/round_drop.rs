@@ -1,0 +1,76 @@
+//! The axisymmetric (round) drop: rest, free fall, mass and thread independence. Its impact
+//! against the Figueiredo et al. (2016) benchmark needs minutes per run and lives in
+//! `scripts/round_drop_benchmark.sh` (docs/validation.md). Each test states its tolerance.
+
+use ptt_sph::analysis::probes::drop_probes;
+use ptt_sph::case::Case;
+use ptt_sph::headless::simulate;
+use ptt_sph::sph::Real;
+use std::path::Path;
+
+fn case(sets: &[&str]) -> Case {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    Case::load(Path::new("cases/drop_axisymmetric.toml"), &sets).expect("valid case")
+}
+
+#[test]
+fn a_round_ptt_drop_at_rest_stays_at_rest() {
+    // Without gravity and at rest, a PTT drop stays at rest: the largest speed stays below
+    // 1e-3 V over 10 relaxation times (0.2 s), and no particle reaches or crosses the axis (the
+    // guard stops a run whose fluid leaves r > 0).
+    let c = case(&[
+        "discretisation.spacing=1e-3",
+        "drop.gravity=0",
+        "model.constitutive=ptt-linear",
+        "model.epsilon=0.25",
+        "time.end=0.2",
+    ]);
+    let mut solver = ptt_sph::scenario::build(&c);
+    solver.state.v.iter_mut().for_each(|v| *v = glam::DVec2::ZERO);
+    let r_min = |s: &ptt_sph::sph::Solver| s.state.x.iter().fold(Real::INFINITY, |r, x| r.min(x.x));
+    let r0 = r_min(&solver);
+    while solver.step < c.steps() {
+        solver.advance().expect("the drop at rest stays stable");
+        let speed = solver.indicators().max_speed;
+        assert!(speed < 1e-3, "speed {speed} m/s at t = {}", solver.time);
+    }
+    assert!(r_min(&solver) >= r0, "a particle moved towards the axis");
+}
+
+#[test]
+fn a_round_drop_falls_freely_with_exact_mass() {
+    // Until the fluid comes within the plate's reach 3h: the mass-weighted centroid falls as
+    // cy = 0.04 − t − 4.905t², vy = −(1 + 9.81t), each within 1e-9 relative (uniform motion has no
+    // internal force, and kick–drift–kick integrates a uniform acceleration exactly); the diameter
+    // stays D (within 1e-12: the outermost ring at D/2 − r₀/2 plus r₀). Ring masses: exact.
+    let c = case(&["discretisation.spacing=5e-4", "time.end=0.02"]);
+    let reach = 3.0 * c.smoothing_length();
+    let s = simulate(&c, |s| {
+        let row = drop_probes(s);
+        let get = |name| row.get(name).expect("probe");
+        if get("y_min") > reach {
+            let t = s.time;
+            assert!((get("cy") / (0.04 - t - 4.905 * t * t) - 1.0).abs() < 1e-9, "cy at t = {t}");
+            assert!((get("vy") / -(1.0 + 9.81 * t) - 1.0).abs() < 1e-9, "vy at t = {t}");
+            assert!((get("diameter") - 0.02).abs() < 1e-12, "diameter {} at t = {t}", get("diameter"));
+        }
+    })
+    .expect("free fall");
+    assert_eq!(s.total_mass(), ptt_sph::scenario::build(&c).total_mass());
+    // The rings hold the drop's volume (4/3)πR³ρ within 1 %.
+    let sphere = 4.0 / 3.0 * std::f64::consts::PI * 0.01_f64.powi(3) * 1000.0;
+    assert!((s.total_mass() / sphere - 1.0).abs() < 0.01, "{} kg", s.total_mass());
+}
+
+#[test]
+fn the_impact_is_thread_independent() {
+    // Through contact (t = 0.03 s) one and two threads give bitwise-identical states.
+    let c = case(&["discretisation.spacing=5e-4", "time.end=0.03"]);
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| simulate(&c, |_| {}).expect("stable"))
+    };
+    let (one, two) = (run(1), run(2));
+    assert_eq!(one.state, two.state, "1 and 2 threads differ");
+    assert!(drop_probes(&one).get("diameter").expect("probe") > 0.021, "the drop has spread");
+}
