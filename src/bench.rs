@@ -18,8 +18,9 @@ pub struct BenchCase {
 
 /// The seed channel, the PySPH-comparable Newtonian channel (walls at y = 0 and 1, periodic length
 /// 0.4, r₀ = 1/400: 64 000 fluid particles, h = 0.9 r₀), and the paper-resolution PTT drop at
-/// impact.
-pub const CASES: [BenchCase; 3] = [
+/// impact, planar and round (the same drop, axisymmetric: half as many particles, with the axis
+/// ghosts and the hoop terms).
+pub const CASES: [BenchCase; 4] = [
     BenchCase { name: "channel-seed", file: "cases/poiseuille_ptt.toml", overrides: &[], steps: 400 },
     BenchCase {
         name: "channel-newtonian",
@@ -31,6 +32,12 @@ pub const CASES: [BenchCase; 3] = [
     // 200 steps (0.7 ms) include the wall, its mirrors and the first spreading, which is what a
     // drop run spends its time on.
     BenchCase { name: "drop-ptt", file: "cases/drop_ptt_impact.toml", overrides: &[], steps: 200 },
+    BenchCase {
+        name: "drop-round",
+        file: "cases/drop_ptt_impact.toml",
+        overrides: &["drop.symmetry=axisymmetric"],
+        steps: 200,
+    },
 ];
 
 /// One measurement.

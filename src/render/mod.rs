@@ -5,7 +5,7 @@
 
 mod text;
 
-use crate::case::{Case, Geometry};
+use crate::case::{Case, Geometry, Symmetry};
 use crate::sph::{Constitutive, Real, Solver};
 use glam::{DMat2, DVec2};
 use image::{Rgba, RgbaImage};
@@ -24,27 +24,64 @@ pub struct Snapshot {
     pub rho: Vec<Real>,
     pub p: Vec<Real>,
     pub tau: Vec<DMat2>,
+    /// τ_θθ of an axisymmetric run (empty when planar), for tr τ.
+    pub tau_hoop: Vec<Real>,
     pub walls: Vec<DVec2>,
     /// World rectangle (lower-left, upper-right) that the frame shows [m].
     pub view: (DVec2, DVec2),
+    /// The axis of an axisymmetric run, as a segment across the view.
+    pub axis: Option<[DVec2; 2]>,
 }
 
 impl Snapshot {
+    /// The state as the frame shows it: an axisymmetric run as its whole cross-section, the
+    /// simulated half r ≥ 0 and its mirror image (v_r and τ_rz reversed), with the axis marked.
     pub fn of(solver: &Solver, case: &Case) -> Self {
         let s = &solver.state;
-        Snapshot {
+        let view = view_box(case);
+        let r0 = solver.params.spacing;
+        // A wall without dummies (the pipe's, mirrors only) is drawn as a row of points on its line.
+        let wall_points = |w: &crate::sph::Wall| -> Vec<DVec2> {
+            if w.particles.is_empty() {
+                let n = ((view.1.x - view.0.x) / r0).ceil() as usize;
+                (0..=n).map(|k| DVec2::new(view.0.x + k as Real * r0, w.y)).collect()
+            } else {
+                w.particles.clone()
+            }
+        };
+        let mut snapshot = Snapshot {
             time: solver.time,
             step: solver.step,
             caption: caption(case),
-            spacing: solver.params.spacing,
+            spacing: r0,
             x: s.x.clone(),
             v: s.v.clone(),
             rho: s.rho.clone(),
             p: (0..s.len()).map(|i| solver.pressure(i)).collect(),
             tau: s.tau.clone(),
-            walls: solver.params.walls.iter().flat_map(|w| w.particles.iter().copied()).collect(),
-            view: view_box(case),
+            tau_hoop: s.tau_hoop.clone(),
+            walls: solver.params.walls.iter().flat_map(wall_points).collect(),
+            view,
+            axis: None,
+        };
+        if let Some(axis) = solver.params.axisymmetry {
+            let n = s.len();
+            snapshot.x.extend(s.x.iter().map(|&x| axis.reflect(x)));
+            snapshot.v.extend(s.v.iter().map(|&v| axis.reflect(v)));
+            snapshot.rho.extend_from_within(..n);
+            snapshot.p.extend_from_within(..n);
+            snapshot.tau.extend(s.tau.iter().map(|&t| axis.reflect_tensor(t)));
+            snapshot.tau_hoop.extend_from_within(..n);
+            let mirrored: Vec<DVec2> = snapshot.walls.iter().map(|&x| axis.reflect(x)).collect();
+            snapshot.walls.extend(mirrored);
+            let (lo, hi) = view;
+            snapshot.axis = Some(if axis.radial.x != 0.0 {
+                [DVec2::new(0.0, lo.y), DVec2::new(0.0, hi.y)]
+            } else {
+                [DVec2::new(lo.x, 0.0), DVec2::new(hi.x, 0.0)]
+            });
         }
+        snapshot
     }
 }
 
@@ -57,11 +94,16 @@ pub fn caption(case: &Case) -> String {
         Constitutive::PttLinear => "linear PTT",
         Constitutive::PttExponential => "exponential PTT",
     };
+    // An axisymmetric run says so after its name.
+    let name = match case.geometry() {
+        Geometry::Pipe(_) => format!("{} · axisymmetric", case.name),
+        Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => format!("{} · axisymmetric", case.name),
+        _ => case.name.clone(),
+    };
     match case.constitutive() {
-        Constitutive::Newtonian => format!("{} · {model} · Re = {}", case.name, m.re),
+        Constitutive::Newtonian => format!("{name} · {model} · Re = {}", m.re),
         _ => format!(
-            "{} · {model} · ε = {} · We = {} · β = {} · Re = {}",
-            case.name,
+            "{name} · {model} · ε = {} · We = {} · β = {} · Re = {}",
             case.physics().epsilon,
             m.we,
             m.beta,
@@ -162,7 +204,7 @@ impl Field {
             Field::TauXx => t.x_axis.x,
             Field::TauXy => t.y_axis.x,
             Field::TauYy => t.y_axis.y,
-            Field::TauTrace => t.x_axis.x + t.y_axis.y,
+            Field::TauTrace => t.x_axis.x + t.y_axis.y + s.tau_hoop.get(i).copied().unwrap_or(0.0),
         }
     }
 }
@@ -282,6 +324,9 @@ pub fn render(s: &Snapshot, settings: &FrameSettings) -> RgbaImage {
         let t = (settings.field.value(s, i) - lo) / (hi - lo);
         disc(&mut img, map.apply(s.x[i]), radius, colour(t, diverging));
     }
+    if let Some([a, b]) = s.axis {
+        dashed_line(&mut img, map.apply(a), map.apply(b), TEXT);
+    }
     let font = text::Font::default();
     let caption = format!("{} · t = {:.5} s · step {}", s.caption, s.time, s.step);
     for (k, line) in wrap(&font, 18.0, w as f32 - 20.0, &caption).iter().take(2).enumerate() {
@@ -339,6 +384,23 @@ fn format_tick(v: Real, scale: Real) -> String {
     } else {
         let digits = (2 - scale.max(1e-2).log10().floor() as i32).clamp(0, 4) as usize;
         format!("{v:.digits$}")
+    }
+}
+
+/// A thin dashed line (8 px on, 6 px off), half transparent: the axis of symmetry.
+fn dashed_line(img: &mut RgbaImage, a: DVec2, b: DVec2, colour: Rgba<u8>) {
+    let (w, h) = img.dimensions();
+    let length = (b - a).length();
+    let steps = length.ceil() as usize;
+    for k in 0..steps {
+        if k % 14 >= 8 {
+            continue;
+        }
+        let p = a + (b - a) * (k as Real / length.max(1.0));
+        let (x, y) = (p.x.floor(), p.y.floor());
+        if x >= 0.0 && y >= 0.0 && (x as u32) < w && (y as u32) < h {
+            blend(img.get_pixel_mut(x as u32, y as u32), colour, 0.6);
+        }
     }
 }
 

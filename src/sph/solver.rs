@@ -135,11 +135,13 @@ impl FluidState {
         self.x.is_empty()
     }
 
-    /// The opening half of a step, one pass: v += ½Δt · a, then x += Δt · v. Returns the largest
+    /// The opening half of a step, one pass: v += ½Δt · a, then x += Δt · v; in an axisymmetric run
+    /// a ring that drifts through the axis comes out on the other side with v_r reversed (its ghost
+    /// comes in). Returns the largest
     /// distance of a particle from where it was at the last neighbour rebuild (`built_at`; ∞ when
     /// there was none), which decides the next rebuild.
     fn kick_drift(&mut self, team: &Team, params: &Params, accel: &[DVec2], built_at: &[DVec2]) -> Real {
-        let (dt, periodic) = (params.dt, params.periodic);
+        let (dt, periodic, axis) = (params.dt, params.periodic, params.axisymmetry);
         let leaves = leaves(&mut self.x).zip(self.v.chunks_mut(LEAF)).zip(accel.chunks(LEAF));
         team.map_reduce(
             leaves,
@@ -150,6 +152,11 @@ impl FluidState {
                     *x += *v * dt;
                     if let Some(p) = periodic {
                         *x = p.wrap_position(*x);
+                    }
+                    if let Some(axis) = axis
+                        && axis.radius(*x) < 0.0
+                    {
+                        (*x, *v) = (axis.reflect(*x), axis.reflect(*v));
                     }
                     let from_build =
                         built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length());

@@ -1,7 +1,7 @@
 //! The explorer window: controls, the particle view (the shared renderer, as a texture), live plots.
 
 use super::worker::{Command, Event, Frame, ModelChange, Sample, Status};
-use crate::case::{ArtificialStressForm, Case, Geometry, ModelName, PairWeightName};
+use crate::case::{ArtificialStressForm, Case, Geometry, ModelName, PairWeightName, Symmetry};
 use crate::render::{self, Field, FrameSettings, Range, Snapshot};
 use crate::sph::Real;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -268,6 +268,15 @@ impl Explorer {
             }
         });
         ui.horizontal(|ui| {
+            if ui.button("Drop (round)").clicked() {
+                self.load(PathBuf::from("cases/drop_axisymmetric.toml"), &["discretisation.spacing=5e-4"]);
+            }
+            if ui.button("Pipe").clicked() {
+                self.load(PathBuf::from("cases/pipe_ptt.toml"), &[]);
+            }
+        });
+        self.symmetry_ui(ui);
+        ui.horizontal(|ui| {
             ui.add(
                 egui::TextEdit::singleline(&mut self.controls.case_path)
                     .hint_text("case file")
@@ -364,6 +373,34 @@ impl Explorer {
         }
         if ui.button("Clear earlier runs").clicked() {
             self.previous.clear();
+        }
+    }
+
+    /// Planar / Axisymmetric for a drop: the same case as an endless cylinder or a round drop
+    /// (restarts it).
+    fn symmetry_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(case) = self.case.as_deref() else { return };
+        let Some(drop) = &case.drop else { return };
+        let mut symmetry = drop.symmetry;
+        ui.horizontal(|ui| {
+            ui.label("drop");
+            ui.radio_value(&mut symmetry, Symmetry::Planar, "Planar")
+                .on_hover_text("A 2-D drop: an endless liquid cylinder (the seed's)");
+            ui.radio_value(&mut symmetry, Symmetry::Axisymmetric, "Axisymmetric")
+                .on_hover_text("A round drop, axisymmetric about its vertical axis (restarts)");
+        });
+        if symmetry != drop.symmetry {
+            let mut changed = case.clone();
+            if let Some(d) = changed.drop.as_mut() {
+                d.symmetry = symmetry;
+            }
+            match changed.validate() {
+                Ok(()) => {
+                    self.view = None;
+                    self.send(Command::LoadCase(Box::new(changed)));
+                }
+                Err(e) => self.message = Some((e.to_string(), true)),
+            }
         }
     }
 
