@@ -142,19 +142,31 @@ fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
     )
 }
 
-/// One line of a chart.
+/// One line (or set of marked points) of a chart.
 pub struct Series {
     pub label: String,
     pub points: Vec<(Real, Real)>,
-    pub dashed: bool,
+    pub style: Style,
+}
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Style {
+    Solid,
+    Dashed,
+    /// Marked points without a line (reference values).
+    Markers,
 }
 
 impl Series {
     pub fn solid(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
-        Self { label: label.into(), points, dashed: false }
+        Self { label: label.into(), points, style: Style::Solid }
     }
     pub fn dashed(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
-        Self { label: label.into(), points, dashed: true }
+        Self { label: label.into(), points, style: Style::Dashed }
+    }
+    pub fn markers(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
+        Self { label: label.into(), points, style: Style::Markers }
     }
 }
 
@@ -205,10 +217,14 @@ pub fn line_chart(
         for (k, s) in series.iter().enumerate() {
             let colour = Palette99::pick(k).to_rgba();
             let style = colour.stroke_width(2);
-            let drawn = if s.dashed {
-                chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 5, style))
-            } else {
-                chart.draw_series(LineSeries::new(s.points.iter().copied(), style))
+            let drawn = match s.style {
+                Style::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 5, style))
+                }
+                Style::Solid => chart.draw_series(LineSeries::new(s.points.iter().copied(), style)),
+                Style::Markers => {
+                    chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 6, colour.filled())))
+                }
             }
             .map_err(draw)?;
             drawn
@@ -234,6 +250,7 @@ struct Plan {
     channel: Vec<String>,
     drop: Vec<String>,
     newtonian_drop: Vec<String>,
+    round_drop: Vec<String>,
 }
 
 impl Plan {
@@ -244,14 +261,22 @@ impl Plan {
                 // At 8e-4 the PTT drop ejects particles along the plate, which the x-extent counts.
                 drop: vec!["discretisation.spacing=5e-4".into()],
                 newtonian_drop: vec!["discretisation.spacing=8e-4".into()],
+                round_drop: vec!["discretisation.spacing=5e-4".into()],
             }
         } else {
-            Plan { channel: vec![], drop: vec![], newtonian_drop: vec![] }
+            // The round drop at the resolution its benchmark was validated at (docs/validation.md).
+            Plan {
+                channel: vec![],
+                drop: vec![],
+                newtonian_drop: vec![],
+                round_drop: vec!["discretisation.spacing=2.5e-4".into()],
+            }
         }
     }
 }
 
-/// Regenerates the seed's figures 2–7 into `out` (PNG plots plus the run folders behind them).
+/// Regenerates the seed's figures 2–7, and figures 8–9 of the round drop, into `out` (PNG plots
+/// plus the run folders behind them).
 pub fn figures(out: &Path, quick: bool, mut log: impl FnMut(&str)) -> Result<(), SweepError> {
     let plan = Plan::new(quick);
     let runs = out.join("runs");
@@ -378,8 +403,66 @@ pub fn figures(out: &Path, quick: bool, mut log: impl FnMut(&str)) -> Result<(),
         &w,
     )
     .map_err(io)?;
+
+    // Fig 8: the round Oldroyd-B drop's spreading diameter against the benchmark.
+    log("fig 8: round drop vs Figueiredo et al. (2016)");
+    let round = one("cases/drop_axisymmetric.toml", &plan.round_drop, "fig8")?;
+    let t = Table::read(&round.dir.join("probes.csv")).map_err(io)?;
+    let (d0, time_unit) = (0.02, 0.02);
+    let scaled = |pts: Vec<(Real, Real)>| pts.into_iter().map(|(t, d)| (t / time_unit, d / d0)).collect();
+    line_chart(
+        &out.join("fig8_round_drop.png"),
+        "Fig 8: round Oldroyd-B drop, spreading diameter",
+        "t [D/V]",
+        "D/D₀",
+        &[
+            Series::solid("SPH, axisymmetric", scaled(t.xy("t", "diameter"))),
+            Series::markers("Figueiredo et al. (2016)", BENCHMARK.to_vec()),
+        ],
+    )
+    .map_err(io)?;
+
+    // Fig 9: planar against round PTT drops at the seed's ε, as (body width + r₀)/D.
+    log("fig 9: planar vs round PTT drops");
+    let mut series = vec![];
+    // Each with its own validated artificial stress: the round drop's acts on every pair.
+    for (symmetry, weight) in [("planar", "excess"), ("axisymmetric", "seed")] {
+        let own =
+            vec![format!("drop.symmetry={symmetry}"), format!("artificial_stress.pair_weight={weight}")];
+        let sets = [plan.drop.clone(), own].concat();
+        let pts = sweep(
+            Path::new("cases/drop_ptt.toml"),
+            &sets,
+            "model.epsilon",
+            &["0.01".into(), "0.25".into(), "0.5".into()],
+            &runs.join(format!("fig9_{symmetry}")),
+            false,
+        )?;
+        for p in &pts {
+            let r0 = p.case.discretisation.spacing;
+            let d = Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "body_width");
+            let d = d.into_iter().map(|(t, w)| (t / time_unit, (w + r0) / d0)).collect();
+            series.push(match symmetry {
+                "planar" => Series::dashed(format!("planar, ε = {}", p.value), d),
+                _ => Series::solid(format!("round, ε = {}", p.value), d),
+            });
+        }
+    }
+    line_chart(
+        &out.join("fig9_planar_vs_round.png"),
+        "Fig 9: PTT drops, planar (dashed) and round (solid)",
+        "t [D/V]",
+        "(body width + r₀)/D₀",
+        &series,
+    )
+    .map_err(io)?;
     Ok(())
 }
+
+/// The round drop benchmark (Figueiredo et al. 2016, as reproduced by an independent VOF code):
+/// (t [D/V], D/D₀) of the first maximum, the recoil minimum and the plateau of the second spreading,
+/// at the middle of their published ranges.
+pub const BENCHMARK: [(Real, Real); 3] = [(2.1, 1.71), (3.35, 1.455), (4.75, 1.56)];
 
 /// Fig 6: frames of the Newtonian (left column) and PTT (right column) drops at four times.
 fn drop_sequence(plan: &Plan) -> anyhow::Result<image::RgbaImage> {

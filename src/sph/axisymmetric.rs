@@ -7,26 +7,33 @@
 //! ρ_j A_j in place of m_j, and the hoop terms below complete the cylindrical equations:
 //! - continuity: Dρ/Dt = −ρ (∇·v + v_r/r);
 //! - momentum: ρ Dv/Dt = (1/r)∇·(rσ) − σ_θθ e_r/r, i.e. ∂σ_rr/∂r + ∂σ_rz/∂z + (σ_rr − σ_θθ)/r
-//!   radially and ∂σ_rz/∂r + ∂σ_zz/∂z + σ_rz/r axially. In SPH form, with p = p_b + p′ (the
-//!   background and the acoustic pressure):
-//!   Dv_i/Dt = Σ_j μ_j (σ_i/ρ_i² + σ_j/ρ_j² − (r_j/r_i − 1) p′_j/ρ_j² I)·∇_i W_ij
-//!   + ((σ_i + p_b I) − (σ_θθ,i + p_b) I)·e_r/(ρ_i r_i),
-//!   r_j signed (negative for a ghost). For p′ this is the form the continuity equation above
-//!   makes energy-conserving, −Σ_j μ_j (p′_i/ρ_i² + (r_j/r_i) p′_j/ρ_j²)∇_i W_ij + p′_i e_r/(ρ_i r_i):
-//!   the plain planar sum with the hoop term (σ − σ_θθ I)·e_r/r lets radial acoustic modes near
-//!   the axis grow (e-folding 0.02 s at c = 20 in the pipe). The conservative form for the whole
-//!   σ instead leaves p_b times the lattice's moment error over r near the axis (the pipe's
-//!   centreline 10–60 % off); p_b (uniform: no hoop force) and the deviatoric stress stay in the
-//!   planar sum with the hoop term;
+//!   radially and ∂σ_rz/∂r + ∂σ_zz/∂z + σ_rz/r axially;
 //! - the hoop component of the velocity gradient k_θθ = v_r/r and of the stress τ_θθ, whose rate
-//!   is S11's diagonal with k_θθ ([`crate::sph::Rheology::hoop_rate`]).
+//!   is S11's diagonal with k_θθ ([`crate::sph::Rheology::axisymmetric_stress_rate`]).
+//!
+//! The momentum equation's SPH form, with p = p_b + p′ (the background and the acoustic pressure)
+//! and r_j signed (negative for a ghost):
+//!
+//! Dv_i/Dt = Σ_j μ_j (σ_i/ρ_i² + σ_j/ρ_j² − (r_j/r_i − 1) p′_j/ρ_j² I)·∇_i W_ij
+//! + ((σ_i + p_b I) − (σ_θθ,i + p_b) I)·e_r/(ρ_i r_i).
+//!
+//! For p′ this is the form that the continuity equation above makes energy-conserving,
+//! −Σ_j μ_j (p′_i/ρ_i² + (r_j/r_i) p′_j/ρ_j²)∇_i W_ij + p′_i e_r/(ρ_i r_i): the plain planar sum
+//! with the hoop term (σ − σ_θθ I)·e_r/r lets radial acoustic modes near the axis grow (e-folding
+//! 0.02 s at c = 20 in the pipe). The conservative form for the whole σ instead leaves p_b times
+//! the lattice's moment error over r near the axis (the pipe's centreline 10–60 % off); so p_b
+//! (uniform: no hoop force) and the deviatoric stress stay in the planar sum with the hoop term.
+//! Writing p′'s hoop term as the same pair sum of p′_i (a difference form, exact for a uniform p′
+//! on any particle arrangement) breaks the conservation again: the round drop then threw a particle
+//! off at t = 0.09 s at both 5e-4 and 2.5e-4 m.
 //!
 //! The axis: every particle within the kernel's reach of r = 0 gets a ghost reflected across it
 //! (position and velocity reflected, v_r and τ_rz change sign, ρ, p and the plane mass copied), so
 //! the plane sums near the axis see a complete neighbourhood. The 1/r of the hoop terms is taken at
 //! the regularised radius r̃ = max(r, r₀/2): the lattice starts half a spacing off the axis, so r̃ = r
 //! for every particle in order, and a particle pushed closer keeps bounded hoop terms, which vanish
-//! with v_r and σ_rz on the axis.
+//! with v_r and σ_rz on the axis. A ring that drifts through the axis comes out on the other side
+//! with v_r reversed: its ghost has come in.
 
 use super::Real;
 use glam::{DMat2, DVec2};
