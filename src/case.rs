@@ -18,6 +18,9 @@ pub enum CaseError {
     Parse { path: String, message: String },
     #[error("--set {0}: expected KEY=VALUE, e.g. model.epsilon=0.1")]
     SetSyntax(String),
+    /// A `--set KEY=VALUE` that the case file took without error made the case unreadable.
+    #[error("--set {set}: {message}")]
+    Override { set: String, message: String },
     #[error("{key} = {value}: {reason}")]
     Invalid { key: String, value: String, reason: String },
 }
@@ -411,10 +414,16 @@ impl Case {
         if !doc.contains_key("name") && !default_name.is_empty() {
             doc["name"] = toml_edit::value(default_name);
         }
+        // The file alone first, so that its errors keep its line numbers; then each override in
+        // turn, so that an error an override brings in names that override.
+        let mut case: Case = toml::from_str(&doc.to_string()).map_err(|e| parse_err(e.to_string()))?;
         for o in overrides {
             apply_override(&mut doc, o)?;
+            case = toml::from_str(&doc.to_string()).map_err(|e| CaseError::Override {
+                set: o.trim().to_string(),
+                message: e.message().to_string(),
+            })?;
         }
-        let case: Case = toml::from_str(&doc.to_string()).map_err(|e| parse_err(e.to_string()))?;
         case.validate()?;
         Ok(case)
     }
@@ -840,5 +849,22 @@ mod tests {
         assert!(e.to_string().contains("model.beta"), "{e}");
         let e = Case::from_toml(CHANNEL, "t", "t", &set("model.colour=3")).unwrap_err();
         assert!(e.to_string().contains("colour"), "{e}");
+    }
+
+    #[test]
+    fn an_override_error_names_the_override_and_the_keys_allowed() {
+        // The bad key came from the command line: the message says so and lists the table's keys,
+        // with no line number of the file (whose lines are fine).
+        let sets = vec!["model.re=5".to_string(), "model.nope=1".to_string()];
+        let e = Case::from_toml(CHANNEL, "t", "t", &sets).unwrap_err().to_string();
+        assert!(e.starts_with("--set model.nope=1: unknown field `nope`"), "{e}");
+        assert!(e.contains("constitutive") && e.contains("beta") && !e.contains("line"), "{e}");
+        let e = Case::from_toml(CHANNEL, "t", "t", &["fluid.density=dense".into()]).unwrap_err().to_string();
+        assert!(e.starts_with("--set fluid.density=dense: "), "{e}");
+        // An error of the file itself keeps the file's name and line.
+        let broken = CHANNEL.replace("we = 0.1", "we = 0.1\n        wee = 2");
+        let e =
+            Case::from_toml(&broken, "cases/x.toml", "t", &["model.re=5".into()]).unwrap_err().to_string();
+        assert!(e.starts_with("case file cases/x.toml:") && e.contains("line") && e.contains("wee"), "{e}");
     }
 }
