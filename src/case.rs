@@ -605,65 +605,12 @@ impl Case {
             _ => return Err(invalid("channel", "several geometry tables", "a case has one geometry table")),
         }
         if let Some(p) = &self.pipe {
-            positive("pipe.radius", p.radius)?;
-            positive("pipe.length", p.length)?;
-            positive("pipe.body_force", p.body_force)?;
-            if p.radius < 8.0 * r0 - 1e-9 {
-                return Err(invalid(
-                    "discretisation.spacing",
-                    r0,
-                    format!("too coarse: the pipe radius {} needs at least 8 spacings", p.radius),
-                ));
-            }
-            for (key, len) in [("pipe.radius", p.radius), ("pipe.length", p.length)] {
-                let n = len / r0;
-                if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
-                    return Err(invalid(
-                        key,
-                        len,
-                        format!("must be a whole number of spacings (r0 = {r0}); it is {n:.4}"),
-                    ));
-                }
-            }
-            if p.length < 2.0 * support {
-                return Err(invalid(
-                    "pipe.length",
-                    p.length,
-                    format!("must be at least twice the kernel support 3h = {support:.4} m"),
-                ));
-            }
+            periodic_box("pipe", ("radius", p.radius), p.length, p.body_force, r0, support)?;
         }
         match (&self.channel, &self.drop) {
             (Some(_), Some(_)) | (None, None) => {}
             (Some(c), None) => {
-                positive("channel.height", c.height)?;
-                positive("channel.length", c.length)?;
-                positive("channel.body_force", c.body_force)?;
-                let rows = c.height / r0;
-                if rows < 8.0 - 1e-9 {
-                    return Err(invalid(
-                        "discretisation.spacing",
-                        r0,
-                        format!("too coarse: the channel height {} needs at least 8 spacings", c.height),
-                    ));
-                }
-                for (key, len) in [("channel.height", c.height), ("channel.length", c.length)] {
-                    let n = len / r0;
-                    if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
-                        return Err(invalid(
-                            key,
-                            len,
-                            format!("must be a whole number of spacings (r0 = {r0}); it is {n:.4}"),
-                        ));
-                    }
-                }
-                if c.length < 2.0 * support {
-                    return Err(invalid(
-                        "channel.length",
-                        c.length,
-                        format!("must be at least twice the kernel support 3h = {support:.4} m"),
-                    ));
-                }
+                periodic_box("channel", ("height", c.height), c.length, c.body_force, r0, support)?;
             }
             (None, Some(d)) => {
                 positive("drop.diameter", d.diameter)?;
@@ -765,6 +712,51 @@ impl Case {
         }
         Ok(())
     }
+}
+
+/// Checks a periodic box (the channel, the pipe): positive sizes and force, a cross-section
+/// (`across`: the height or the radius) of at least 8 spacings, whole numbers of spacings, and a
+/// periodic length of at least twice the kernel support.
+fn periodic_box(
+    table: &str,
+    across: (&str, Real),
+    length: Real,
+    body_force: Real,
+    r0: Real,
+    support: Real,
+) -> Result<(), CaseError> {
+    let positive = |key: String, v: Real| {
+        if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(&key, v, "must be a finite number > 0")) }
+    };
+    let (across_name, across) = across;
+    positive(format!("{table}.{across_name}"), across)?;
+    positive(format!("{table}.length"), length)?;
+    positive(format!("{table}.body_force"), body_force)?;
+    if across / r0 < 8.0 - 1e-9 {
+        return Err(invalid(
+            "discretisation.spacing",
+            r0,
+            format!("too coarse: the {table} {across_name} {across} needs at least 8 spacings"),
+        ));
+    }
+    for (name, len) in [(across_name, across), ("length", length)] {
+        let n = len / r0;
+        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+            return Err(invalid(
+                &format!("{table}.{name}"),
+                len,
+                format!("must be a whole number of spacings (r0 = {r0}); it is {n:.4}"),
+            ));
+        }
+    }
+    if length < 2.0 * support {
+        return Err(invalid(
+            &format!("{table}.length"),
+            length,
+            format!("must be at least twice the kernel support 3h = {support:.4} m"),
+        ));
+    }
+    Ok(())
 }
 
 /// Applies one `KEY=VALUE` override: VALUE is read as a TOML value (number, string, bool, array),

@@ -83,13 +83,7 @@ fn setup(case: &Case) -> (Params, FluidState) {
                 half_drop_rings(0.5 * d.diameter, r0).into_iter().unzip();
             let x: Vec<DVec2> = offsets.into_iter().map(|o| centre + o).collect();
             let w = d.plate_half_width;
-            let walls = vec![Wall {
-                y: 0.0,
-                side: 1.0,
-                x_range: Some((-w, w)),
-                velocity: DVec2::ZERO,
-                particles: wall_row(0.0, 0.0, w, r0, 0.0),
-            }];
+            let walls = vec![plate(w, wall_row(0.0, 0.0, w, r0, 0.0))];
             areas = Some(a);
             axisymmetry = Some(Axisymmetry { radial: DVec2::X, min_radius: 0.5 * r0 });
             let v = vec![DVec2::from(d.velocity); x.len()];
@@ -100,13 +94,7 @@ fn setup(case: &Case) -> (Params, FluidState) {
             let centre = DVec2::from(d.centre);
             let x: Vec<DVec2> = drop_rings(0.5 * d.diameter, r0).into_iter().map(|o| centre + o).collect();
             let w = d.plate_half_width;
-            let walls = vec![Wall {
-                y: 0.0,
-                side: 1.0,
-                x_range: Some((-w, w)),
-                velocity: DVec2::ZERO,
-                particles: wall_row(0.0, -w, w, r0, centre.x),
-            }];
+            let walls = vec![plate(w, wall_row(0.0, -w, w, r0, centre.x))];
             let v = vec![DVec2::from(d.velocity); x.len()];
             let top = 2.0 * (d.centre[1] + d.diameter);
             (x, v, walls, None, (DVec2::new(-w, 0.0), DVec2::new(w, top)))
@@ -160,6 +148,11 @@ fn setup(case: &Case) -> (Params, FluidState) {
         ring_mass,
     };
     (params, state)
+}
+
+/// The drop's plate: the wall y = 0 over |x| ≤ `half_width`, fluid above, with these dummies.
+fn plate(half_width: Real, particles: Vec<DVec2>) -> Wall {
+    Wall { y: 0.0, side: 1.0, x_range: Some((-half_width, half_width)), velocity: DVec2::ZERO, particles }
 }
 
 /// The meridian half of a round drop: on each ring r_k = (k + ½)r₀ of [`drop_rings`], n_k =
