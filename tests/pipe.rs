@@ -96,6 +96,23 @@ fn linear_ptt_pipe_reaches_the_steady_cubic() {
 }
 
 #[test]
+fn linear_ptt_pipe_transient_follows_the_line_reference() {
+    // Criterion: |u(0, t) − u_MOL| ≤ 2 % of U to t = 3 (no analytical transient exists for PTT; the
+    // cylindrical method of lines agrees with the exact Oldroyd-B solution to 1.2e-4 U, see
+    // analytical.rs).
+    let c = case("cases/pipe_ptt.toml", &["time.end=3"]);
+    let Some(Reference::Line(mut line)) = Reference::for_case(&c) else { panic!("PTT pipe reference") };
+    let u = pipe_of(&c).u0();
+    let (samples, _) = run_centreline(&c, 20);
+    let mut worst: Real = 0.0;
+    for &(t, u_sph) in &samples {
+        line.advance_to(t);
+        worst = worst.max((u_sph - line.u(0.0)).abs() / u);
+    }
+    assert!(worst < 0.02, "max |u − u_MOL| = {:.3} % of U", 100.0 * worst);
+}
+
+#[test]
 fn axis_conditions_hold_on_the_innermost_ring() {
     // At t = 3 (near steady), on the rings at r = r₀/2: τ_rz within 5 % of the exact linear
     // τ_rz(r) = −(η_p/η)ρFr/2 there (1 % of the wall value), and τ_rr = τ_θθ (= 0 in pipe flow)

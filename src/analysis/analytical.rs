@@ -140,10 +140,14 @@ impl Channel {
 /// 1-D method-of-lines reference for transient PTT start-up (physics.md §3):
 /// ρu_t = ρF + η_s u_yy + ∂_y τ_xy, λ₁τ_xy,t + fτ_xy = η_p u_y, λ₁τ_xx,t + fτ_xx = 2λ₁u_y τ_xy,
 /// with f = f(τ_xx) and τ_yy = 0. Staggered second-order finite differences (u on nodes, τ on
-/// cell centres) and classical RK4 in time.
+/// cell centres) and classical RK4 in time. In a pipe ([`LineReference::pipe`]; y = r from the
+/// axis, `height` = R) the momentum equation is ρu_t = ρF + (1/r)∂_r(r(η_s u_r + τ_rz)) in finite
+/// volumes, with the axis node's volume the disc r < Δr/2, and τ_rr = τ_θθ = 0.
 #[derive(Clone, Debug)]
 pub struct LineReference {
     pub channel: Channel,
+    /// A pipe (axis at y = 0, wall at y = height) rather than a channel (walls at both ends).
+    pub cylindrical: bool,
     cells: usize,
     /// u at nodes y_j = jΔy, j = 0..=cells (u₀ = u_N = 0).
     u: Vec<Real>,
@@ -154,7 +158,19 @@ pub struct LineReference {
 
 impl LineReference {
     pub fn new(channel: Channel, cells: usize) -> Self {
-        Self { channel, cells, u: vec![0.0; cells + 1], tau: vec![(0.0, 0.0); cells], time: 0.0 }
+        Self {
+            channel,
+            cylindrical: false,
+            cells,
+            u: vec![0.0; cells + 1],
+            tau: vec![(0.0, 0.0); cells],
+            time: 0.0,
+        }
+    }
+
+    /// The pipe of radius `pipe.height` (the axis at y = 0).
+    pub fn pipe(pipe: Channel, cells: usize) -> Self {
+        Self { cylindrical: true, ..Self::new(pipe, cells) }
     }
 
     fn dy(&self) -> Real {
@@ -166,7 +182,9 @@ impl LineReference {
         let c = &self.channel;
         let r = c.rheology;
         let dy = self.dy();
-        let mut dt = 0.2 * dy * dy * c.density / r.eta_s.max(1e-300);
+        // The pipe's axis node diffuses twice as fast as an interior node.
+        let diffusion = if self.cylindrical { 0.1 } else { 0.2 };
+        let mut dt = diffusion * dy * dy * c.density / r.eta_s.max(1e-300);
         if r.has_polymer() {
             dt = dt.min(0.2 * dy / (r.eta_p / (c.density * r.lambda)).sqrt()).min(0.1 * r.lambda);
         }
@@ -179,10 +197,19 @@ impl LineReference {
         let dy = self.dy();
         let polymer = r.has_polymer();
         let mut du = vec![0.0; u.len()];
-        for j in 1..self.cells {
-            let visc = r.eta_s * (u[j + 1] - 2.0 * u[j] + u[j - 1]) / (dy * dy);
-            let div_tau = (tau[j].0 - tau[j - 1].0) / dy;
-            du[j] = c.body_force + (visc + div_tau) / c.density;
+        if self.cylindrical {
+            // Finite volumes: the flux r(η_s u_r + τ_rz) at the cell faces r = (j + ½)Δr.
+            let flux = |j: usize| (j as Real + 0.5) * dy * (r.eta_s * (u[j + 1] - u[j]) / dy + tau[j].0);
+            du[0] = c.body_force + flux(0) / (c.density * 0.125 * dy * dy);
+            for j in 1..self.cells {
+                du[j] = c.body_force + (flux(j) - flux(j - 1)) / (c.density * j as Real * dy * dy);
+            }
+        } else {
+            for j in 1..self.cells {
+                let visc = r.eta_s * (u[j + 1] - 2.0 * u[j] + u[j - 1]) / (dy * dy);
+                let div_tau = (tau[j].0 - tau[j - 1].0) / dy;
+                du[j] = c.body_force + (visc + div_tau) / c.density;
+            }
         }
         let dtau = (0..self.cells)
             .map(|j| {
@@ -324,6 +351,26 @@ mod tests {
                 assert!(err < 2e-4, "t = {t}, y = {y}: error {err} U₀");
             }
         }
+        // The pipe's version against the exact Bessel-mode sum (Oldroyd-B) and the steady PTT
+        // centreline 0.1595312 at t = 12 (the reference file's values), with 100 cells: 5e-4 U on the
+        // axis (measured 1.2e-4 U at the overshoot, 1.3e-7 relative at t = 20).
+        let pipe_of = |model, epsilon| {
+            let eta = (1.0 / (4.0 * 0.1_f64)).sqrt();
+            let rheology =
+                Rheology { model, eta_s: 0.1 * eta, eta_p: 0.9 * eta, lambda: 0.1 * 4.0 * eta, epsilon };
+            Channel { height: 1.0, body_force: 1.0, density: 1.0, rheology }
+        };
+        let ob = pipe_of(Constitutive::OldroydB, 0.0);
+        let exact = crate::analysis::pipe::Pipe::new(1.0, 1.0, 1.0, ob.rheology);
+        let mut line = LineReference::pipe(ob, 100);
+        for t in [0.25, 0.5025, 1.0, 2.0] {
+            line.advance_to(t);
+            let err = (line.u(0.0) - exact.start_up_u(0.0, t)).abs() / exact.u0();
+            assert!(err < 5e-4, "pipe, t = {t}: error {err} U");
+        }
+        let mut line = LineReference::pipe(pipe_of(Constitutive::PttLinear, 0.25), 100);
+        line.advance_to(12.0);
+        assert!((line.u(0.0) / 0.1595312 - 1.0).abs() < 5e-4, "pipe PTT steady {}", line.u(0.0));
         // Linear PTT relaxes to the cubic's steady state: 1e-4 U₀ on u, 1e-3 relative on τ_xy.
         let p = seed_channel(Constitutive::PttLinear, 0.1, 0.1, 0.1, 0.25);
         let mut line = LineReference::new(p, 200);

@@ -72,23 +72,28 @@ impl Reference {
             lambda: p.lambda,
             epsilon: p.epsilon,
         };
-        let g = match case.geometry() {
-            Geometry::Channel(g) => g,
-            // No exact transient exists for PTT in a pipe (its steady state: `Pipe::steady_u`).
-            Geometry::Pipe(g) => {
-                return matches!(case.constitutive(), Constitutive::Newtonian | Constitutive::OldroydB).then(
-                    || {
-                        Reference::Pipe(Box::new(Pipe::new(
-                            g.radius,
-                            g.body_force,
-                            case.fluid.density,
-                            rheology,
-                        )))
-                    },
-                );
-            }
-            Geometry::Drop(_) => return None,
-        };
+        let g =
+            match case.geometry() {
+                Geometry::Channel(g) => g,
+                // No exact transient exists for PTT in a pipe: the cylindrical method of lines.
+                Geometry::Pipe(g) => {
+                    return Some(match case.constitutive() {
+                        Constitutive::Newtonian | Constitutive::OldroydB => Reference::Pipe(Box::new(
+                            Pipe::new(g.radius, g.body_force, case.fluid.density, rheology),
+                        )),
+                        _ => {
+                            let pipe = Channel {
+                                height: g.radius,
+                                body_force: g.body_force,
+                                density: case.fluid.density,
+                                rheology,
+                            };
+                            Reference::Line(Box::new(LineReference::pipe(pipe, 200)))
+                        }
+                    });
+                }
+                Geometry::Drop(_) => return None,
+            };
         let channel =
             Channel { height: g.height, body_force: g.body_force, density: case.fluid.density, rheology };
         Some(match case.constitutive() {
