@@ -201,8 +201,8 @@ impl LineReference {
             // Finite volumes: the flux r(η_s u_r + τ_rz) at the cell faces r = (j + ½)Δr.
             let flux = |j: usize| (j as Real + 0.5) * dy * (r.eta_s * (u[j + 1] - u[j]) / dy + tau[j].0);
             du[0] = c.body_force + flux(0) / (c.density * 0.125 * dy * dy);
-            for j in 1..self.cells {
-                du[j] = c.body_force + (flux(j) - flux(j - 1)) / (c.density * j as Real * dy * dy);
+            for (j, du) in du.iter_mut().enumerate().take(self.cells).skip(1) {
+                *du = c.body_force + (flux(j) - flux(j - 1)) / (c.density * j as Real * dy * dy);
             }
         } else {
             for j in 1..self.cells {
