@@ -159,3 +159,21 @@ fn the_solver_thread_refuses_an_invalid_parameter_and_keeps_running() {
     assert_eq!(c.model.beta, case.model.beta, "the refused β leaked into the run");
     assert_eq!(c.model.epsilon, 0.3);
 }
+
+#[test]
+fn the_symmetry_switch_loads_the_same_drop_as_a_round_one() {
+    // Axisymmetric sends the shown (planar) case back with only drop.symmetry changed.
+    let (app, commands) = explorer();
+    let mut h = harness(app);
+    h.run();
+    h.get_by_label("Axisymmetric").click();
+    h.run();
+    let sent: Vec<Command> = commands.try_iter().collect();
+    let Some(Command::LoadCase(round)) = sent.last() else { panic!("no case loaded: {sent:?}") };
+    let (mut planar, _) = fixed_frame();
+    assert_eq!(round.drop.as_ref().map(|d| d.symmetry), Some(ptt_sph::case::Symmetry::Axisymmetric));
+    if let Some(d) = planar.drop.as_mut() {
+        d.symmetry = ptt_sph::case::Symmetry::Axisymmetric;
+    }
+    assert_eq!(**round, planar, "only the symmetry may change");
+}
