@@ -103,11 +103,9 @@ impl Guard {
             return Some((Quantity::DensityDeviation, dev, self.max_density_deviation));
         }
         let (lo, hi) = self.domain;
-        if x.x < lo.x || x.y < lo.y || x.x > hi.x || x.y > hi.y {
-            let c = if x.y < lo.y || x.y > hi.y { x.y } else { x.x };
-            return Some((Quantity::LeftDomain, c, 0.0));
-        }
-        None
+        let out =
+            [("x", x.x, lo.x, hi.x), ("y", x.y, lo.y, hi.y)].into_iter().find(|&(_, c, a, b)| c < a || c > b);
+        out.map(|(axis, c, a, b)| (Quantity::LeftDomain(axis), c, if c < a { a } else { b }))
     }
 }
 
@@ -252,7 +250,8 @@ impl FluidState {
 pub enum Quantity {
     NonFinite(&'static str),
     DensityDeviation,
-    LeftDomain,
+    /// Out of the domain box along this coordinate.
+    LeftDomain(&'static str),
     Clustering,
 }
 
@@ -274,7 +273,12 @@ impl std::fmt::Display for Divergence {
             Quantity::DensityDeviation => {
                 format!("density deviation |rho/rho0 - 1| = {:.4} beyond {:.4}", self.value, self.limit)
             }
-            Quantity::LeftDomain => format!("left the domain (coordinate {:.6} m)", self.value),
+            Quantity::LeftDomain(axis) => {
+                format!(
+                    "left the domain: {axis} = {:.4e} m beyond its bound {:.4e} m",
+                    self.value, self.limit
+                )
+            }
             Quantity::Clustering => {
                 format!("particle clustering: pair distance {:.4} r0 below {:.4} r0", self.value, self.limit)
             }
@@ -1068,4 +1072,34 @@ fn momentum_of<const AXISYMMETRIC: bool>(
         acc += if AXISYMMETRIC { (m_ij * g) * s.mu[j] } else { m_ij * g };
     }
     acc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_guard_names_the_coordinate_and_the_bound_a_particle_crossed() {
+        let guard = Guard {
+            max_density_deviation: 0.3,
+            min_pair_distance: 0.0,
+            domain: (DVec2::new(0.0, 0.0), DVec2::new(0.25, 0.12)),
+        };
+        let flag = |x: DVec2| guard.flag(x, DVec2::ZERO, 1000.0, DMat2::ZERO, 1000.0);
+        assert_eq!(flag(DVec2::new(0.1, 0.05)), None);
+        assert_eq!(flag(DVec2::new(0.1, -1e-7)), Some((Quantity::LeftDomain("y"), -1e-7, 0.0)));
+        assert_eq!(flag(DVec2::new(0.3, 0.05)), Some((Quantity::LeftDomain("x"), 0.3, 0.25)));
+        let d = Divergence {
+            step: 7,
+            time: 0.5,
+            particle: 3,
+            quantity: Quantity::LeftDomain("y"),
+            value: -1e-7,
+            limit: 0.0,
+        };
+        assert!(
+            d.to_string().contains("left the domain: y = -1.0000e-7 m beyond its bound 0.0000e0 m"),
+            "{d}"
+        );
+    }
 }
