@@ -39,6 +39,18 @@ pub enum ModelName {
     PttExponential,
 }
 
+/// The name users read (captions, the explorer, legends).
+impl std::fmt::Display for ModelName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ModelName::Newtonian => "Newtonian",
+            ModelName::OldroydB => "Oldroyd-B",
+            ModelName::PttLinear => "linear PTT",
+            ModelName::PttExponential => "exponential PTT",
+        })
+    }
+}
+
 impl From<ModelName> for Constitutive {
     fn from(m: ModelName) -> Self {
         match m {
@@ -176,6 +188,18 @@ pub enum ArtificialStressForm {
     Component,
 }
 
+/// The case file's word for the form.
+impl std::fmt::Display for ArtificialStressForm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            ArtificialStressForm::None => "none",
+            ArtificialStressForm::Monaghan => "monaghan",
+            ArtificialStressForm::Principal => "principal",
+            ArtificialStressForm::Component => "component",
+        })
+    }
+}
+
 /// `[artificial_stress]`: against the tensile instability of free surfaces.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -198,6 +222,16 @@ pub enum PairWeightName {
     /// min(f⁴ − 1, 1/b) on pairs closer than r₀.
     #[default]
     Excess,
+}
+
+/// The case file's word for the weight.
+impl std::fmt::Display for PairWeightName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PairWeightName::Seed => "seed",
+            PairWeightName::Excess => "excess",
+        })
+    }
 }
 
 impl From<PairWeightName> for PairWeight {

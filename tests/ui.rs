@@ -177,3 +177,23 @@ fn the_symmetry_switch_loads_the_same_drop_as_a_round_one() {
     }
     assert_eq!(**round, planar, "only the symmetry may change");
 }
+
+#[test]
+fn the_controls_and_legends_use_the_display_names() {
+    // The model, form and pair weight by their names (no Rust `Debug` names such as `PttLinear`):
+    // the combo boxes' values, and the model in the legends.
+    let (app, _commands) = explorer();
+    let mut h = harness(app);
+    h.run();
+    for (combo, shown) in [("model", "linear PTT"), ("form", "principal"), ("pairs", "excess")] {
+        let node = h.get_by_role_and_label(egui::accesskit::Role::ComboBox, combo);
+        assert_eq!(node.value().as_deref(), Some(shown), "{combo}");
+    }
+    assert!(h.query_all_by_label_contains("linear PTT ε=0.01").next().is_some(), "legend");
+    for debug in ["PttLinear", "Principal", "Excess"] {
+        assert!(
+            h.query_all_by_label_contains(debug).next().is_none(),
+            "a widget shows the Debug name {debug:?}"
+        );
+    }
+}

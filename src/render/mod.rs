@@ -88,12 +88,7 @@ impl Snapshot {
 /// "name · model · ε = … We = … β = … Re = …".
 pub fn caption(case: &Case) -> String {
     let m = &case.model;
-    let model = match case.constitutive() {
-        Constitutive::Newtonian => "Newtonian",
-        Constitutive::OldroydB => "Oldroyd-B",
-        Constitutive::PttLinear => "linear PTT",
-        Constitutive::PttExponential => "exponential PTT",
-    };
+    let model = case.model.constitutive;
     // An axisymmetric run says so after its name.
     let name = match case.geometry() {
         Geometry::Pipe(_) => format!("{} · axisymmetric", case.name),

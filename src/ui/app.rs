@@ -75,7 +75,7 @@ pub struct Explorer {
 fn label_of(case: &Case) -> String {
     let m = &case.model;
     format!(
-        "{:?} ε={} We={} β={} Re={} r₀={}",
+        "{} ε={} We={} β={} Re={} r₀={}",
         m.constitutive, m.epsilon, m.we, m.beta, m.re, case.discretisation.spacing
     )
 }
@@ -291,25 +291,19 @@ impl Explorer {
         ui.separator();
         ui.heading("Rheology");
         let mut m = self.controls.model.clone();
-        egui::ComboBox::from_label("model").selected_text(format!("{:?}", m.constitutive)).show_ui(
-            ui,
-            |ui| {
-                for (v, name) in [
-                    (ModelName::Newtonian, "Newtonian"),
-                    (ModelName::OldroydB, "Oldroyd-B"),
-                    (ModelName::PttLinear, "PTT linear"),
-                    (ModelName::PttExponential, "PTT exponential"),
-                ] {
-                    ui.selectable_value(&mut m.constitutive, v, name);
-                }
-            },
-        );
+        egui::ComboBox::from_label("model").selected_text(m.constitutive.to_string()).show_ui(ui, |ui| {
+            for v in
+                [ModelName::Newtonian, ModelName::OldroydB, ModelName::PttLinear, ModelName::PttExponential]
+            {
+                ui.selectable_value(&mut m.constitutive, v, v.to_string());
+            }
+        });
         ui.add(egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"));
         ui.add(egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"));
         ui.add(egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"));
         ui.add(egui::Slider::new(&mut m.re, 0.01..=100.0).logarithmic(true).text("Re"));
         ui.label("artificial stress");
-        egui::ComboBox::from_label("form").selected_text(format!("{:?}", m.artificial_stress.form)).show_ui(
+        egui::ComboBox::from_label("form").selected_text(m.artificial_stress.form.to_string()).show_ui(
             ui,
             |ui| {
                 for v in [
@@ -318,21 +312,21 @@ impl Explorer {
                     ArtificialStressForm::Principal,
                     ArtificialStressForm::Component,
                 ] {
-                    ui.selectable_value(&mut m.artificial_stress.form, v, format!("{v:?}"));
+                    ui.selectable_value(&mut m.artificial_stress.form, v, v.to_string());
                 }
             },
         );
         ui.add(egui::Slider::new(&mut m.artificial_stress.coefficient, 0.0..=1.0).text("coefficient"));
         egui::ComboBox::from_label("pairs")
-            .selected_text(format!("{:?}", m.artificial_stress.pair_weight))
+            .selected_text(m.artificial_stress.pair_weight.to_string())
             .show_ui(ui, |ui| {
                 for v in [PairWeightName::Excess, PairWeightName::Seed] {
-                    ui.selectable_value(&mut m.artificial_stress.pair_weight, v, format!("{v:?}"));
+                    ui.selectable_value(&mut m.artificial_stress.pair_weight, v, v.to_string());
                 }
             })
             .response
             .on_hover_text(
-                "Excess: only pairs closer than r₀ are pushed apart. Seed: every pair, min(f, 1)⁴",
+                "excess: only pairs closer than r₀ are pushed apart. seed: every pair, min(f, 1)⁴",
             );
         if m != self.controls.model {
             self.controls.model = m.clone();
