@@ -197,3 +197,24 @@ fn the_controls_and_legends_use_the_display_names() {
         );
     }
 }
+
+#[test]
+fn keyboard_shortcuts_pause_step_and_restart() {
+    // Space pauses (and resumes), S steps, R restarts with the parameters shown.
+    let (app, commands) = explorer();
+    let mut h = harness(app);
+    h.run();
+    h.key_press(egui::Key::Space);
+    h.run();
+    assert_eq!(commands.try_iter().collect::<Vec<_>>(), vec![Command::Pause]);
+    h.key_press(egui::Key::S);
+    h.run();
+    assert_eq!(commands.try_iter().collect::<Vec<_>>(), vec![Command::Step]);
+    h.key_press(egui::Key::Space);
+    h.run();
+    assert_eq!(commands.try_iter().collect::<Vec<_>>(), vec![Command::Resume]);
+    h.key_press(egui::Key::R);
+    h.run();
+    let sent: Vec<Command> = commands.try_iter().collect();
+    assert!(matches!(sent.as_slice(), [Command::SetModel(_), Command::Restart]), "{sent:?}");
+}

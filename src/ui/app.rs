@@ -167,6 +167,7 @@ impl Explorer {
         {
             ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
         }
+        self.shortcuts(ui);
         egui::Panel::top("toolbar").show(ui, |ui| self.toolbar_ui(ui));
         egui::Panel::bottom("status").show(ui, |ui| self.status_ui(ui));
         egui::Panel::left("controls").resizable(true).default_size(300.0).show(ui, |ui| {
@@ -194,23 +195,46 @@ impl Explorer {
         )
     }
 
+    /// Space: pause / resume, S: one step, R: restart — unless a text field has the keyboard.
+    fn shortcuts(&mut self, ui: &mut egui::Ui) {
+        if ui.ctx().memory(|m| m.focused().is_some()) {
+            return;
+        }
+        let (space, s, r) = ui.input(|i| {
+            (i.key_pressed(egui::Key::Space), i.key_pressed(egui::Key::S), i.key_pressed(egui::Key::R))
+        });
+        if space {
+            self.toggle_pause();
+        }
+        if s {
+            self.send(Command::Step);
+        }
+        if r {
+            self.restart();
+        }
+    }
+
+    fn toggle_pause(&mut self) {
+        self.paused = !self.paused;
+        self.send(if self.paused { Command::Pause } else { Command::Resume });
+    }
+
+    fn restart(&mut self) {
+        self.send(Command::SetModel(self.controls.model.clone()));
+        self.send(Command::Restart);
+    }
+
     fn toolbar_ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            if self.paused {
-                if ui.button("Resume").clicked() {
-                    self.paused = false;
-                    self.send(Command::Resume);
-                }
-            } else if ui.button("Pause").clicked() {
-                self.paused = true;
-                self.send(Command::Pause);
+            let pause = if self.paused { "Resume" } else { "Pause" };
+            if ui.button(pause).on_hover_text("Space").clicked() {
+                self.toggle_pause();
             }
-            if ui.button("Step").clicked() {
+            if ui.button("Step").on_hover_text("S: one step while paused").clicked() {
                 self.send(Command::Step);
             }
-            if ui.button("Restart").clicked() {
-                self.send(Command::SetModel(self.controls.model.clone()));
-                self.send(Command::Restart);
+            if ui.button("Restart").on_hover_text("R: from t = 0 with the parameters shown").clicked() {
+                self.restart();
             }
             let mut speed = self.controls.steps_per_frame;
             if ui.add(egui::Slider::new(&mut speed, 1..=400).logarithmic(true).text("steps/frame")).changed()
@@ -298,10 +322,22 @@ impl Explorer {
                 ui.selectable_value(&mut m.constitutive, v, v.to_string());
             }
         });
-        ui.add(egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"));
-        ui.add(egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"));
-        ui.add(egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"));
-        ui.add(egui::Slider::new(&mut m.re, 0.01..=100.0).logarithmic(true).text("Re"));
+        let scales = self.case.as_deref().map(|c| {
+            let p = c.physics();
+            format!(
+                "U = {:.4} m/s, L = {:.4} m, ρ = {} kg/m³",
+                p.velocity_scale, p.length_scale, c.fluid.density
+            )
+        });
+        let scales = scales.unwrap_or_default();
+        ui.add(egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"))
+            .on_hover_text("PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)");
+        ui.add(egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"))
+            .on_hover_text(format!("Weissenberg number We = λ₁U/L, with {scales}"));
+        ui.add(egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"))
+            .on_hover_text("viscosity ratio β = η_s/η, η = η_s + η_p");
+        ui.add(egui::Slider::new(&mut m.re, 0.01..=100.0).logarithmic(true).text("Re"))
+            .on_hover_text(format!("Reynolds number Re = ρUL/η, with {scales}"));
         ui.label("artificial stress");
         egui::ComboBox::from_label("form").selected_text(m.artificial_stress.form.to_string()).show_ui(
             ui,
