@@ -74,7 +74,7 @@ enum Command {
         #[arg(long, default_value_t = 3)]
         repeats: usize,
     },
-    /// Regenerate the seed paper's figures 2–7 (PNG plots and the runs behind them).
+    /// Regenerate the seed paper's figures 2–7 and the round drop's 8–9 (PNG plots and the runs behind them).
     Figures {
         #[arg(long, default_value = "out/figures")]
         out: PathBuf,

@@ -201,7 +201,7 @@ fn the_ptt_drop_spreads_retracts_and_spreads_again_and_ends_wider_for_larger_eps
     // At this resolution ε = 0.5 ends 3 % narrower than 0.25 (in all three starts; with the
     // artificial viscosity summed after the stresses instead, 4.51 against 4.33 cm, wider), so
     // only the order that every variant showed is asserted: 0.01 < 0.1 < 0.25, and 0.1 < 0.5. At
-    // the paper's r₀ = 2e-4 all four are in order (4.10 / 4.18 / 4.37 / 4.66 cm, README).
+    // the paper's r₀ = 2e-4 all four are in order (4.10 / 4.18 / 4.37 / 4.66 cm, docs/validation.md).
     let r0 = 4e-4;
     let late: Vec<Real> = ["0.01", "0.1", "0.25", "0.5"]
         .iter()

@@ -15,7 +15,7 @@
 //! divergence: Σ_j V_j (R_i + R_j) F_ij ∇_i W_ij → c_F ∇·R with c_F = −Σ_j V_j F_ij r_ij W'_ij x̂²,
 //! 0.58 on a square and 0.75 on a hexagonal lattice. The correction is then an extra stress
 //! −b c_F σ⁺ of the continuum: at b = 0.6 the tensile principal stresses lose 35–45 % at every
-//! resolution, and the collapsed pairs come back as r₀ shrinks (README, "Drop convergence").
+//! resolution, and the collapsed pairs come back as r₀ shrinks (docs/method.md, "Drop convergence").
 //!
 //! **Excess weight (default), F = min(fⁿ − 1, 1/b) for pairs closer than r₀, 0 beyond.** Only
 //! pairs that have come closer than the lattice spacing are pushed apart, so on an undisturbed
