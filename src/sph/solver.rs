@@ -764,24 +764,24 @@ fn assemble_motion(team: &Team, params: &Params, mass: Real, state: &FluidState,
     let axis = params.axisymmetry;
     s.mu.resize(if axis.is_some() { n } else { 0 }, 0.0);
     let layout = Layout::new(params, s.n_fluid, &s.mirror_of, &s.ghost_of);
-    let runs =
-        leaves(&mut s.x).zip(s.v.chunks_mut(LEAF)).zip(s.rho.chunks_mut(LEAF)).zip(s.volume.chunks_mut(LEAF));
-    team.for_each(runs, |((((n0, x), v), rho), volume)| {
-        for (n, (((x, v), rho), volume)) in (n0..).zip(x.iter_mut().zip(v).zip(rho).zip(volume)) {
-            (*x, *v) = layout.motion(n, state);
-            *rho = layout.density(n, state, params.eos.rho0);
-            *volume = match &axis {
-                None => mass / *rho,
-                Some(axis) => layout.plane_mass(n, state, mass, axis) / *rho,
-            };
-        }
-    });
     if let Some(axis) = &axis {
         team.for_each(leaves(&mut s.mu), |(n0, mu)| {
             for (n, mu) in (n0..).zip(mu) {
                 *mu = layout.plane_mass(n, state, mass, axis);
             }
         });
+    }
+    let mu = &s.mu;
+    let runs =
+        leaves(&mut s.x).zip(s.v.chunks_mut(LEAF)).zip(s.rho.chunks_mut(LEAF)).zip(s.volume.chunks_mut(LEAF));
+    team.for_each(runs, |((((n0, x), v), rho), volume)| {
+        for (n, (((x, v), rho), volume)) in (n0..).zip(x.iter_mut().zip(v).zip(rho).zip(volume)) {
+            (*x, *v) = layout.motion(n, state);
+            *rho = layout.density(n, state, params.eos.rho0);
+            *volume = if axis.is_some() { mu[n] } else { mass } / *rho;
+        }
+    });
+    if axis.is_some() {
         s.hoop_force.resize(s.n_fluid, DVec2::ZERO);
         s.p_acoustic_rho2.resize(n, 0.0);
     }
