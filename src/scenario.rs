@@ -6,6 +6,7 @@ use crate::sph::{
     Axisymmetry, Eos, FluidState, Guard, Params, PeriodicX, Quintic, Real, Rheology, Solver, Wall, WallStress,
 };
 use glam::{DMat2, DVec2};
+use std::f64::consts::PI;
 
 /// Builds the solver for a validated case.
 pub fn build(case: &Case) -> Solver {
@@ -160,14 +161,20 @@ fn plate(half_width: Real, particles: Vec<DVec2>) -> Wall {
 /// ghosts complete every ring symmetrically. Each comes with its area πr_k r₀/n_k (the ring's
 /// annulus shared out), from which its ring mass follows.
 pub fn half_drop_rings(radius: Real, r0: Real) -> Vec<(DVec2, Real)> {
-    let rings = (radius / r0).round() as usize;
+    rings(radius, r0, PI, -0.5 * PI)
+}
+
+/// Particles on the rings r_k = (k + ½)r₀, k < R/r₀, each over the arc θ ∈ [start, start + arc]:
+/// n_k = round(arc r_k/r₀) of them at θ = start + (j + ½) arc/n_k, each with its area r_k r₀ arc/n_k.
+fn rings(radius: Real, r0: Real, arc: Real, start: Real) -> Vec<(DVec2, Real)> {
+    let count = (radius / r0).round() as usize;
     let mut out = Vec::new();
-    for k in 0..rings {
+    for k in 0..count {
         let r = (k as Real + 0.5) * r0;
-        let n = ((std::f64::consts::PI * r / r0).round() as usize).max(1);
-        let dtheta = std::f64::consts::PI / n as Real;
+        let n = ((arc * r / r0).round() as usize).max(1);
+        let dtheta = arc / n as Real;
         out.extend((0..n).map(|j| {
-            let theta = -0.5 * std::f64::consts::PI + (j as Real + 0.5) * dtheta;
+            let theta = start + (j as Real + 0.5) * dtheta;
             (DVec2::new(r * theta.cos(), r * theta.sin()), r * dtheta * r0)
         }));
     }
@@ -180,18 +187,7 @@ pub fn half_drop_rings(radius: Real, r0: Real) -> Vec<(DVec2, Real)> {
 /// the drop is round at the bottom: a lattice drop has a flat bottom row that hits the plate all at
 /// once, a water hammer p ≈ ρcV that squirts particles sideways at √(2p/ρ) ≈ 5 m/s.
 pub fn drop_rings(radius: Real, r0: Real) -> Vec<DVec2> {
-    let rings = (radius / r0).round() as usize;
-    let mut out = Vec::new();
-    for k in 0..rings {
-        let r = (k as Real + 0.5) * r0;
-        let n = ((2.0 * std::f64::consts::PI * r / r0).round() as usize).max(1);
-        let dtheta = 2.0 * std::f64::consts::PI / n as Real;
-        out.extend((0..n).map(|j| {
-            let theta = 0.5 * std::f64::consts::PI + (j as Real + 0.5) * dtheta;
-            DVec2::new(r * theta.cos(), r * theta.sin())
-        }));
-    }
-    out
+    rings(radius, r0, 2.0 * PI, 0.5 * PI).into_iter().map(|(x, _)| x).collect()
 }
 
 #[cfg(test)]
