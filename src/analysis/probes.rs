@@ -191,9 +191,6 @@ fn line_probes(solver: &Solver, y1: Real, y2: Real, reference: Option<&Reference
 /// (`body_width` + r₀: the surface lies half a spacing beyond the outermost centres); the centroid
 /// and mean velocity are mass-weighted and lie on the axis (cx = vx = 0).
 pub fn drop_probes(solver: &Solver) -> ProbeRow {
-    if solver.params.axisymmetry.is_some() {
-        return round_drop_probes(solver);
-    }
     let s = &solver.state;
     let n = s.len() as Real;
     let body = largest_cluster(&s.x, solver.params.kernel.radius());
@@ -207,12 +204,22 @@ pub fn drop_probes(solver: &Solver) -> ProbeRow {
         s.x.iter().fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
             (lo.min(x), hi.max(x))
         });
-    let centroid = s.x.iter().copied().sum::<DVec2>() / n;
-    let v_mean = s.v.iter().copied().sum::<DVec2>() / n;
-    let ke: Real = s.v.iter().map(|v| 0.5 * solver.mass * v.length_squared()).sum();
+    let round = solver.params.axisymmetry.is_some();
+    let (width, body_width, centroid, v_mean) = if round {
+        let mass = solver.total_mass();
+        let mean = |f: &dyn Fn(usize) -> Real| {
+            (0..s.len()).map(|i| solver.particle_mass(i) * f(i)).sum::<Real>() / mass
+        };
+        let (cy, vy) = (mean(&|i| s.x[i].y), mean(&|i| s.v[i].y));
+        (2.0 * hi.x, 2.0 * body_hi, DVec2::new(0.0, cy), DVec2::new(0.0, vy))
+    } else {
+        let centroid = s.x.iter().copied().sum::<DVec2>() / n;
+        (hi.x - lo.x, body_hi - body_lo, centroid, s.v.iter().copied().sum::<DVec2>() / n)
+    };
+    let ke: Real = (0..s.len()).map(|i| 0.5 * solver.particle_mass(i) * s.v[i].length_squared()).sum();
     let mut values = vec![
         ("t", solver.time),
-        ("width", hi.x - lo.x),
+        ("width", width),
         ("height", hi.y - lo.y),
         ("cx", centroid.x),
         ("cy", centroid.y),
@@ -222,43 +229,12 @@ pub fn drop_probes(solver: &Solver) -> ProbeRow {
         ("x_min", lo.x),
         ("x_max", hi.x),
         ("y_min", lo.y),
-        ("body_width", body_hi - body_lo),
+        ("body_width", body_width),
         ("shed", shed as Real),
     ];
-    push_indicators(solver, &mut values);
-    ProbeRow { values }
-}
-
-fn round_drop_probes(solver: &Solver) -> ProbeRow {
-    let s = &solver.state;
-    let body = largest_cluster(&s.x, solver.params.kernel.radius());
-    let body_r = s.x.iter().zip(&body).filter(|(_, b)| **b).fold(0.0, |r: Real, (x, _)| r.max(x.x));
-    let shed = body.iter().filter(|in_body| !**in_body).count();
-    let (lo, hi) =
-        s.x.iter().fold((DVec2::splat(Real::INFINITY), DVec2::splat(Real::NEG_INFINITY)), |(lo, hi), &x| {
-            (lo.min(x), hi.max(x))
-        });
-    let mass = solver.total_mass();
-    let m = |i: usize| solver.particle_mass(i);
-    let cy = (0..s.len()).map(|i| m(i) * s.x[i].y).sum::<Real>() / mass;
-    let vy = (0..s.len()).map(|i| m(i) * s.v[i].y).sum::<Real>() / mass;
-    let ke: Real = (0..s.len()).map(|i| 0.5 * m(i) * s.v[i].length_squared()).sum();
-    let mut values = vec![
-        ("t", solver.time),
-        ("width", 2.0 * hi.x),
-        ("height", hi.y - lo.y),
-        ("cx", 0.0),
-        ("cy", cy),
-        ("vx", 0.0),
-        ("vy", vy),
-        ("ke", ke),
-        ("x_min", lo.x),
-        ("x_max", hi.x),
-        ("y_min", lo.y),
-        ("body_width", 2.0 * body_r),
-        ("shed", shed as Real),
-        ("diameter", 2.0 * body_r + solver.params.spacing),
-    ];
+    if round {
+        values.push(("diameter", body_width + solver.params.spacing));
+    }
     push_indicators(solver, &mut values);
     ProbeRow { values }
 }
