@@ -21,20 +21,20 @@ pub struct BenchCase {
 /// impact, planar and round (the same drop, axisymmetric: half as many particles, with the axis
 /// ghosts and the hoop terms).
 pub const CASES: [BenchCase; 4] = [
-    BenchCase { name: "channel-seed", file: "cases/poiseuille_ptt.toml", overrides: &[], steps: 400 },
+    BenchCase { name: "channel-seed", file: "poiseuille_ptt", overrides: &[], steps: 400 },
     BenchCase {
         name: "channel-newtonian",
-        file: "cases/poiseuille_newtonian.toml",
+        file: "poiseuille_newtonian",
         overrides: &["channel.length=0.4", "discretisation.spacing=0.0025"],
         steps: 60,
     },
     // The paper drop from 0.6 mm above the plate in its free-fall state (case file), so that the
     // 200 steps (0.7 ms) include the wall, its mirrors and the first spreading, which is what a
     // drop run spends its time on.
-    BenchCase { name: "drop-ptt", file: "cases/drop_ptt_impact.toml", overrides: &[], steps: 200 },
+    BenchCase { name: "drop-ptt", file: "drop_ptt_impact", overrides: &[], steps: 200 },
     BenchCase {
         name: "drop-round",
-        file: "cases/drop_ptt_impact.toml",
+        file: "drop_ptt_impact",
         overrides: &["drop.symmetry=axisymmetric"],
         steps: 200,
     },
@@ -171,7 +171,7 @@ fn median(mut values: Vec<Real>) -> Real {
 /// medians of the per-repeat speed-ups.
 pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>> {
     let overrides: Vec<String> = c.overrides.iter().map(|s| s.to_string()).collect();
-    let case = Case::load(std::path::Path::new(c.file), &overrides)?;
+    let case = Case::builtin(c.file, &overrides)?;
     let (pools, copy_pools) = (pools()?, [pool(1)?, pool(1)?]);
     let mut runs: Vec<Vec<Run>> = THREADS.iter().map(|_| Vec::new()).collect();
     let mut copies = Vec::new();
@@ -316,7 +316,7 @@ pub mod memory {
 /// Median time to render one 1280×720 frame of the paper-resolution PTT drop (7 854 particles),
 /// coloured by |v|, over `repeats` renders [s].
 pub fn render_seconds(repeats: usize) -> anyhow::Result<(usize, Real)> {
-    let case = Case::load(std::path::Path::new("cases/drop_ptt.toml"), &[])?;
+    let case = Case::builtin("drop_ptt", &[])?;
     let solver = scenario::build(&case);
     let snapshot = crate::render::Snapshot::of(&solver, &case);
     let settings = crate::render::FrameSettings::default();
@@ -349,7 +349,7 @@ pub struct SoakReport {
 
 /// Runs the seed PTT channel for `steps`, calling `report` every `every` steps.
 pub fn soak(steps: u64, every: u64, mut report: impl FnMut(&SoakReport)) -> anyhow::Result<()> {
-    let case = Case::load(std::path::Path::new("cases/poiseuille_ptt.toml"), &["time.end=1e9".into()])?;
+    let case = Case::builtin("poiseuille_ptt", &["time.end=1e9".into()])?;
     let mut solver = scenario::build(&case);
     let height = match case.geometry() {
         crate::case::Geometry::Channel(c) => c.height,
@@ -395,8 +395,8 @@ mod tests {
     #[test]
     fn the_drop_bench_starts_the_paper_drop_in_its_free_fall_state() {
         let bench = CASES.iter().find(|c| c.name == "drop-ptt").unwrap();
-        let at_impact = Case::load(Path::new(bench.file), &[]).unwrap();
-        let full = Case::load(Path::new("cases/drop_ptt.toml"), &[]).unwrap();
+        let at_impact = Case::builtin(bench.file, &[]).unwrap();
+        let full = Case::builtin("drop_ptt", &[]).unwrap();
         let (d0, d1) = (full.drop.clone().unwrap(), at_impact.drop.clone().unwrap());
         let g = d0.gravity.abs();
         // Time of the free fall from the release height to the bench's start, and the speed there.

@@ -435,6 +435,35 @@ impl Case {
         Self::from_toml(&text, &path.display().to_string(), &stem, overrides)
     }
 
+    /// A case file, or where no file has that path, the built-in case of that name
+    /// (`drop_ptt`, `drop_ptt.toml` or `cases/drop_ptt.toml`).
+    pub fn open(spec: &str, overrides: &[String]) -> Result<Case, CaseError> {
+        let path = Path::new(spec);
+        match crate::builtin::find(spec) {
+            Some(_) if path.is_file() => Self::load(path, overrides),
+            Some(b) => Self::builtin(b.name, overrides),
+            None if path.exists() || spec.contains('/') || spec.ends_with(".toml") => {
+                Self::load(path, overrides)
+            }
+            None => Err(CaseError::Read {
+                path: spec.into(),
+                reason: format!(
+                    "no such file, and no built-in case of that name (built in: {})",
+                    crate::builtin::names()
+                ),
+            }),
+        }
+    }
+
+    /// A built-in case by name, as compiled into the binary (the files of `cases/` at build time).
+    pub fn builtin(name: &str, overrides: &[String]) -> Result<Case, CaseError> {
+        let b = crate::builtin::find(name).ok_or_else(|| CaseError::Read {
+            path: name.into(),
+            reason: format!("no built-in case of that name (built in: {})", crate::builtin::names()),
+        })?;
+        Self::from_toml(b.text, &format!("{} (built in)", b.name), b.name, overrides)
+    }
+
     /// Parses TOML text (`origin` names it in messages; `default_name` fills a missing `name`).
     pub fn from_toml(
         text: &str,

@@ -5,6 +5,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod builtin;
 pub mod case;
 pub mod figures;
 pub mod headless;

@@ -25,8 +25,12 @@ const EXIT_DIVERGED: u8 = 3;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
-    /// Case file (TOML). The explorer opens the PTT drop when none is given.
-    case: Option<PathBuf>,
+    /// Case file (TOML) or the name of a built-in case (`ptt-sph cases` lists them). The explorer
+    /// opens the PTT drop when none is given.
+    case: Option<String>,
+    /// Write the built-in case NAME to NAME.toml (in --out, default the current folder) to edit.
+    #[arg(long, value_name = "NAME")]
+    export_case: Option<String>,
     /// Run without a window: write probes, profiles, frames and a summary.
     #[arg(long)]
     headless: bool,
@@ -81,10 +85,16 @@ enum Command {
         /// Coarse resolution: the whole set in a few minutes on 2 cores.
         #[arg(long)]
         quick: bool,
+        /// Only these figures, e.g. --only 3,8 (numbers 2 to 9).
+        #[arg(long, value_delimiter = ',')]
+        only: Option<Vec<u32>>,
     },
+    /// List the built-in cases.
+    Cases,
     /// Run one case over a list of values of one key, in parallel; write sweep.csv and sweep.png.
     Sweep {
-        case: PathBuf,
+        /// Case file or built-in case name.
+        case: String,
         /// KEY=V1,V2,... e.g. model.epsilon=0.01,0.1,0.25,0.5
         #[arg(long)]
         vary: String,
@@ -110,16 +120,17 @@ enum Command {
 fn sweep_exit(e: ptt_sph::figures::SweepError) -> ExitCode {
     eprintln!("error: {e}");
     match e {
-        ptt_sph::figures::SweepError::Invalid(_) => ExitCode::from(EXIT_INVALID),
+        ptt_sph::figures::SweepError::Invalid(_) | ptt_sph::figures::SweepError::Input(_) => {
+            ExitCode::from(EXIT_INVALID)
+        }
         ptt_sph::figures::SweepError::Diverged(_) => ExitCode::from(EXIT_DIVERGED),
         ptt_sph::figures::SweepError::Output(_) => ExitCode::FAILURE,
     }
 }
 
-fn figures_main(out: &std::path::Path, quick: bool) -> ExitCode {
+fn figures_main(out: &std::path::Path, quick: bool, only: Option<&[u32]>) -> ExitCode {
     let start = std::time::Instant::now();
-    match ptt_sph::figures::figures(out, quick, |m| eprintln!("{m} ({:.0} s)", start.elapsed().as_secs_f64()))
-    {
+    match ptt_sph::figures::figures(out, quick, only) {
         Ok(()) => {
             say!("figures in {} after {:.0} s", out.display(), start.elapsed().as_secs_f64());
             ExitCode::SUCCESS
@@ -129,7 +140,7 @@ fn figures_main(out: &std::path::Path, quick: bool) -> ExitCode {
 }
 
 fn sweep_main(
-    case: &std::path::Path,
+    case: &str,
     vary: &str,
     out: Option<&std::path::Path>,
     set: &[String],
@@ -145,10 +156,14 @@ fn sweep_main(
         eprintln!("error: --vary {vary}: no values");
         return ExitCode::from(EXIT_INVALID);
     }
-    let stem = case.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem =
+        std::path::Path::new(case).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let out =
         out.map(PathBuf::from).unwrap_or_else(|| PathBuf::from("out").join(format!("sweep_{stem}_{key}")));
-    match ptt_sph::figures::sweep(case, set, key.trim(), &values, &out, frames) {
+    let progress = ptt_sph::figures::Progress::new(values.len() as u64);
+    let result = ptt_sph::figures::sweep(case, set, key.trim(), &values, &out, frames, &progress);
+    progress.finish();
+    match result {
         Ok(points) => {
             say!("{} runs in {}: sweep.csv, sweep.png", points.len(), out.display());
             ExitCode::SUCCESS
@@ -218,6 +233,9 @@ fn main() -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     }
+    if let Some(name) = &cli.export_case {
+        return export_case(name, cli.out.as_deref(), cli.overwrite);
+    }
     if cli.command.is_none() && !cli.headless {
         return explorer_main(&cli); // the window's event loop needs the main thread
     }
@@ -230,7 +248,13 @@ fn batch_main(cli: &Cli) -> ExitCode {
     match &cli.command {
         Some(Command::Bench { only, repeats }) => return bench_main(only.as_deref(), *repeats),
         Some(Command::Soak { steps, every }) => return soak_main(*steps, *every),
-        Some(Command::Figures { out, quick }) => return figures_main(out, *quick),
+        Some(Command::Figures { out, quick, only }) => return figures_main(out, *quick, only.as_deref()),
+        Some(Command::Cases) => {
+            for c in ptt_sph::builtin::CASES {
+                say!("{:<22} {}", c.name, c.summary());
+            }
+            return ExitCode::SUCCESS;
+        }
         Some(Command::Sweep { case, vary, out, set, frames }) => {
             return sweep_main(case, vary, out.as_deref(), set, *frames);
         }
@@ -241,12 +265,12 @@ fn batch_main(cli: &Cli) -> ExitCode {
 
 /// The explorer; with no CASE, the PTT drop at a resolution that reaches impact in seconds.
 fn explorer_main(cli: &Cli) -> ExitCode {
-    let (path, mut sets) = match &cli.case {
-        Some(p) => (p.clone(), vec![]),
-        None => (PathBuf::from("cases/drop_ptt.toml"), vec!["discretisation.spacing=5e-4".to_string()]),
+    let (spec, mut sets) = match &cli.case {
+        Some(p) => (p.as_str(), vec![]),
+        None => ("drop_ptt", vec!["discretisation.spacing=5e-4".to_string()]),
     };
     sets.extend(overrides(cli));
-    let case = match Case::load(&path, &sets) {
+    let case = match Case::open(spec, &sets) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");
@@ -266,6 +290,34 @@ fn explorer_main(cli: &Cli) -> ExitCode {
     }
 }
 
+/// `--export-case NAME`: the built-in case's text, comments included, as NAME.toml.
+fn export_case(name: &str, out: Option<&std::path::Path>, overwrite: bool) -> ExitCode {
+    let Some(b) = ptt_sph::builtin::find(name) else {
+        eprintln!(
+            "error: --export-case {name}: no built-in case of that name (built in: {})",
+            ptt_sph::builtin::names()
+        );
+        return ExitCode::from(EXIT_INVALID);
+    };
+    let dir = out.unwrap_or(std::path::Path::new("."));
+    let path = dir.join(format!("{}.toml", b.name));
+    if path.exists() && !overwrite {
+        eprintln!("error: --export-case {name}: {} exists; pass --overwrite to replace it", path.display());
+        return ExitCode::from(EXIT_INVALID);
+    }
+    let written = std::fs::create_dir_all(dir).and_then(|()| std::fs::write(&path, b.text));
+    match written {
+        Ok(()) => {
+            say!("wrote {}", path.display());
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: --export-case {name}: cannot write {}: {e}", path.display());
+            ExitCode::FAILURE
+        }
+    }
+}
+
 fn overrides(cli: &Cli) -> Vec<String> {
     let mut o = cli.set.clone();
     if let Some(t) = cli.end_time {
@@ -279,10 +331,13 @@ fn overrides(cli: &Cli) -> Vec<String> {
 
 fn headless_main(cli: &Cli) -> ExitCode {
     let Some(path) = &cli.case else {
-        eprintln!("error: --headless needs a CASE file, e.g. ptt-sph --headless cases/drop_ptt.toml");
+        eprintln!(
+            "error: --headless needs a CASE file or built-in case name, e.g. ptt-sph --headless drop_ptt (built in: {})",
+            ptt_sph::builtin::names()
+        );
         return ExitCode::from(EXIT_INVALID);
     };
-    let case = match Case::load(path, &overrides(cli)) {
+    let case = match Case::open(path, &overrides(cli)) {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");

@@ -253,3 +253,47 @@ fn bench_prints_one_line_per_case_and_thread_count() {
         text.trim().strip_prefix("case=ceiling threads=2 speedup=").expect(&text).parse().expect(&text);
     assert!(ceiling > 0.0, "{text}");
 }
+
+/// The shipped cases are compiled in: from a folder without `cases/`, a case runs by name, the
+/// bench and the cheapest figure work, and a case exports to a file that runs as it was.
+#[test]
+fn built_in_cases_work_from_an_empty_folder() {
+    let dir = scratch("empty_folder");
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| {
+        let o = bin().current_dir(&dir).args(args).output().expect("binary runs");
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    assert!(run(&["cases"]).lines().any(|l| l.starts_with("drop_axisymmetric ")));
+    run(&["--headless", "poiseuille_ptt", "--end-time", "0.01", "--no-frames", "--out", "by_name"]);
+    assert!(dir.join("by_name/probes.csv").is_file());
+    let bench = run(&["bench", "--only", "channel-seed", "--repeats", "1"]);
+    assert!(bench.contains("particle_steps_per_s="), "{bench}");
+    run(&["figures", "--quick", "--only", "3", "--out", "figs"]);
+    assert!(dir.join("figs/fig3_oldroyd_b.png").is_file());
+
+    run(&["--export-case", "poiseuille_ptt"]);
+    let exported = std::fs::read_to_string(dir.join("poiseuille_ptt.toml")).unwrap();
+    assert_eq!(exported, std::fs::read_to_string("cases/poiseuille_ptt.toml").unwrap());
+    run(&["--headless", "poiseuille_ptt.toml", "--end-time", "0.01", "--no-frames", "--out", "by_file"]);
+    assert_eq!(
+        std::fs::read(dir.join("by_name/probes.csv")).unwrap(),
+        std::fs::read(dir.join("by_file/probes.csv")).unwrap()
+    );
+    // An export never replaces an edited file unasked.
+    let o = bin().current_dir(&dir).args(["--export-case", "poiseuille_ptt"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--overwrite"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unknown_case_name_lists_the_built_in_ones() {
+    let o = headless("no_such_case", &scratch("unknown_case"), &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("no_such_case") && stderr(&o).contains("drop_axisymmetric"),
+        "{}",
+        stderr(&o)
+    );
+}

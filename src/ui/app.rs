@@ -282,33 +282,46 @@ impl Explorer {
         ui.heading("Case");
         ui.horizontal(|ui| {
             if ui.button("Drop (PTT)").clicked() {
-                self.load(PathBuf::from("cases/drop_ptt.toml"), &["discretisation.spacing=5e-4"]);
+                self.load("drop_ptt", &["discretisation.spacing=5e-4"]);
             }
             if ui.button("Drop (Newtonian)").clicked() {
-                self.load(PathBuf::from("cases/drop_newtonian.toml"), &["discretisation.spacing=5e-4"]);
+                self.load("drop_newtonian", &["discretisation.spacing=5e-4"]);
             }
             if ui.button("Channel").clicked() {
-                self.load(PathBuf::from("cases/poiseuille_ptt.toml"), &[]);
+                self.load("poiseuille_ptt", &[]);
             }
         });
         ui.horizontal(|ui| {
             if ui.button("Drop (round)").clicked() {
-                self.load(PathBuf::from("cases/drop_axisymmetric.toml"), &["discretisation.spacing=5e-4"]);
+                self.load("drop_axisymmetric", &["discretisation.spacing=5e-4"]);
             }
             if ui.button("Pipe").clicked() {
-                self.load(PathBuf::from("cases/pipe_ptt.toml"), &[]);
+                self.load("pipe_ptt", &[]);
             }
         });
         self.symmetry_ui(ui);
         ui.horizontal(|ui| {
+            let mut chosen = None;
+            egui::ComboBox::from_id_salt("builtin").selected_text("Built-in case").show_ui(ui, |ui| {
+                for c in crate::builtin::CASES {
+                    if ui.selectable_label(false, c.name).on_hover_text(c.summary()).clicked() {
+                        chosen = Some(c.name);
+                    }
+                }
+            });
+            if let Some(name) = chosen {
+                self.load(name, &[]);
+            }
+        });
+        ui.horizontal(|ui| {
             ui.add(
                 egui::TextEdit::singleline(&mut self.controls.case_path)
-                    .hint_text("case file")
+                    .hint_text("case file or built-in name")
                     .desired_width(180.0),
             );
             if ui.button("Open").clicked() {
-                let path = PathBuf::from(self.controls.case_path.trim());
-                self.load(path, &[]);
+                let spec = self.controls.case_path.trim().to_string();
+                self.load(&spec, &[]);
             }
         });
 
@@ -571,9 +584,10 @@ impl Explorer {
         }
     }
 
-    fn load(&mut self, path: PathBuf, sets: &[&str]) {
+    /// Opens a case file, or a built-in case by name.
+    fn load(&mut self, spec: &str, sets: &[&str]) {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        match Case::load(&path, &sets) {
+        match Case::open(spec, &sets) {
             Ok(case) => {
                 self.controls.model = ModelChange::of(&case);
                 self.controls.spacing = case.discretisation.spacing;
