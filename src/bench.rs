@@ -387,7 +387,6 @@ pub fn soak(steps: u64, every: u64, mut report: impl FnMut(&SoakReport)) -> anyh
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
 
     /// The drop bench must run the paper drop, not a faster or more viscous one: the free fall of
     /// the full case brings the drop to the bench's start with the bench's speed, η, λ₁, c and Δt
