@@ -159,7 +159,12 @@ fn run_point(
     frames: bool,
     progress: &Progress,
 ) -> Result<Point, SweepError> {
-    let opts = RunOptions { out: dir.clone(), overwrite: true, frames: frames.then(FrameSettings::default) };
+    let opts = RunOptions {
+        out: dir.clone(),
+        overwrite: true,
+        frames: frames.then(FrameSettings::default),
+        animate: false,
+    };
     let end = case.time.end;
     match progress.run(label, |report| headless::run(case, &opts, |t| report(t / end))) {
         Ok(_) => Ok(Point { value: value.to_string(), dir, case: case.clone() }),

@@ -18,6 +18,8 @@ pub struct RunOptions {
     /// Replace the results of another case in `out`.
     pub overwrite: bool,
     pub frames: Option<crate::render::FrameSettings>,
+    /// Join the frames into `animation.png` (an animated PNG) at the end.
+    pub animate: bool,
 }
 
 /// How a run ended.
@@ -48,6 +50,8 @@ pub struct Summary {
     /// Largest |u_p2 − u_p2_ref| over the probe rows, in units of the velocity scale.
     pub max_u_p2_error: Option<Real>,
     pub frames_written: usize,
+    /// The animated PNG of the frames, when asked for.
+    pub animation: Option<PathBuf>,
     #[serde(flatten)]
     pub status: Status,
 }
@@ -258,6 +262,14 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
         }
     }
 
+    let animation = match (&frames, opts.animate) {
+        (Some(f), true) => {
+            let path = opts.out.join("animation.png");
+            crate::render::write_animation(&f.paths(), &path).map_err(io)?;
+            Some(path)
+        }
+        _ => None,
+    };
     let summary = Summary {
         case_name: case.name.clone(),
         case: case.clone(),
@@ -280,6 +292,7 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
         reference: reference.as_ref().map(|r| r.name().to_string()),
         max_u_p2_error: max_err,
         frames_written: frames.as_ref().map_or(0, |f| f.written()),
+        animation,
         status,
     };
     let json = serde_json::to_string_pretty(&summary).map_err(|e| io(e.into()))?;

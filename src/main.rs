@@ -46,6 +46,9 @@ struct Cli {
     /// Write no PNG frames.
     #[arg(long)]
     no_frames: bool,
+    /// Join the frames into one animated PNG, animation.png, that browsers and slides play.
+    #[arg(long, conflicts_with = "no_frames")]
+    animate: bool,
     /// Simulated time between frames [s]; the same as --set output.frame_interval=T.
     #[arg(long)]
     frame_interval: Option<f64>,
@@ -351,7 +354,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
         field: cli.field,
         ..FrameSettings::default()
     });
-    let opts = RunOptions { out: out.clone(), overwrite: cli.overwrite, frames };
+    let opts = RunOptions { out: out.clone(), overwrite: cli.overwrite, frames, animate: cli.animate };
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}%  t = {msg}  eta {eta}")

@@ -297,3 +297,37 @@ fn an_unknown_case_name_lists_the_built_in_ones() {
         stderr(&o)
     );
 }
+
+/// `--animate` joins the run's frames into one looping animated PNG: as many frames as were
+/// written, of their size, each frame the PNG of the same index.
+#[test]
+fn animate_writes_every_frame_into_one_animated_png() {
+    use image::AnimationDecoder;
+    let out = scratch("animate");
+    let o = bin()
+        .args(["--headless", "cases/drop_ptt.toml", "--animate", "--size", "320x200", "--out"])
+        .arg(&out)
+        .args(["--set", "discretisation.spacing=8e-4", "--end-time", "0.006", "--frame-interval", "0.002"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut pngs: Vec<PathBuf> =
+        std::fs::read_dir(out.join("frames")).unwrap().map(|e| e.unwrap().path()).collect();
+    pngs.sort();
+    assert!(pngs.len() >= 4, "frames at t = 0, 0.002, 0.004, 0.006 (and the last step)");
+    let file = std::io::BufReader::new(std::fs::File::open(out.join("animation.png")).unwrap());
+    let decoder = image::codecs::png::PngDecoder::new(file).unwrap();
+    let frames = decoder.apng().unwrap().into_frames().collect_frames().unwrap();
+    assert_eq!(frames.len(), pngs.len());
+    for (frame, png) in frames.iter().zip(&pngs) {
+        assert_eq!(frame.buffer().dimensions(), (320, 200));
+        let (ms, per) = frame.delay().numer_denom_ms();
+        assert_eq!(15 * ms, 1000 * per, "15 frames a second");
+        assert!(frame.buffer() == &image::open(png).unwrap().to_rgba8(), "{} differs", png.display());
+    }
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("animation.png"), "{summary}");
+    // No animation without frames.
+    let o = headless("cases/drop_ptt.toml", &scratch("animate_none"), &["--animate"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}

@@ -447,6 +447,47 @@ impl FrameWriter {
     pub fn written(&self) -> usize {
         self.written
     }
+
+    /// The frames written so far, in order.
+    pub fn paths(&self) -> Vec<PathBuf> {
+        (0..self.written).map(|i| self.dir.join(format!("frame_{i:06}.png"))).collect()
+    }
+}
+
+/// Frames per second of the animations (`--animate`, the explorer's Record).
+pub const ANIMATION_FPS: u16 = 15;
+
+/// Joins PNG frames of one size into one looping animated PNG (APNG: full colour, played by every
+/// browser and slide program), written through a temporary file and a rename. The `png` crate
+/// (image-rs, already behind `image`) writes it; GIF's 256 colours would band the colour maps.
+pub fn write_animation(frames: &[PathBuf], path: &Path) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let Some(first) = frames.first() else { anyhow::bail!("no frames to animate into {}", path.display()) };
+    let size = image::image_dimensions(first).with_context(|| format!("cannot read {}", first.display()))?;
+    let tmp = path.with_extension("png.tmp");
+    let file = std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    encoder.set_color(png::ColorType::Rgba);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_animated(frames.len() as u32, 0)?;
+    encoder.set_frame_delay(1, ANIMATION_FPS)?;
+    let mut writer = encoder.write_header().with_context(|| format!("cannot write {}", tmp.display()))?;
+    for frame in frames {
+        let img = image::open(frame).with_context(|| format!("cannot read {}", frame.display()))?.to_rgba8();
+        anyhow::ensure!(
+            img.dimensions() == size,
+            "{}: {}x{} pixels, the animation's frames are {}x{}",
+            frame.display(),
+            img.width(),
+            img.height(),
+            size.0,
+            size.1
+        );
+        writer.write_image_data(img.as_raw()).with_context(|| format!("cannot write {}", tmp.display()))?;
+    }
+    writer.finish().with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
 }
 
 /// Saves a PNG through a temporary file and a rename, so no half-written frame is ever seen.
