@@ -302,6 +302,9 @@ pub struct Output {
     /// Times at which `profiles.csv` gets a profile across the channel [s].
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub profile_times: Vec<Real>,
+    /// Write the particles for ParaView at every frame time (`vtk/`, `particles.pvd`).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub vtk: bool,
 }
 
 /// `[guard]`: divergence thresholds.

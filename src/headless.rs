@@ -199,6 +199,13 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
     if let Some(f) = frames.as_mut() {
         f.write(&solver).map_err(io)?;
     }
+    let mut vtk = match case.output.vtk {
+        true => Some(crate::vtk::VtkWriter::new(&opts.out).map_err(io)?),
+        false => None,
+    };
+    if let Some(v) = vtk.as_mut() {
+        v.write(&solver, case).map_err(io)?;
+    }
 
     let dt = solver.params.dt;
     let n_steps = case.steps();
@@ -255,10 +262,13 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
             }
             next_profile += 1;
         }
-        if let Some(f) = frames.as_mut()
-            && (solver.step.is_multiple_of(frame_every) || last)
-        {
-            f.write(&solver).map_err(io)?;
+        if solver.step.is_multiple_of(frame_every) || last {
+            if let Some(f) = frames.as_mut() {
+                f.write(&solver).map_err(io)?;
+            }
+            if let Some(v) = vtk.as_mut() {
+                v.write(&solver, case).map_err(io)?;
+            }
         }
     }
 

@@ -13,6 +13,7 @@ pub mod render;
 pub mod scenario;
 pub mod sph;
 pub mod ui;
+pub mod vtk;
 
 /// Counts heap bytes for `ptt-sph bench` (peak memory per particle); otherwise the system allocator.
 #[global_allocator]

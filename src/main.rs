@@ -46,6 +46,10 @@ struct Cli {
     /// Write no PNG frames.
     #[arg(long)]
     no_frames: bool,
+    /// Write the particles for ParaView at every frame time: vtk/*.vtp and particles.pvd (the same
+    /// as --set output.vtk=true).
+    #[arg(long)]
+    vtk: bool,
     /// Join the frames into one animated PNG, animation.png, that browsers and slides play.
     #[arg(long, conflicts_with = "no_frames")]
     animate: bool,
@@ -328,6 +332,9 @@ fn overrides(cli: &Cli) -> Vec<String> {
     }
     if let Some(t) = cli.frame_interval {
         o.push(format!("output.frame_interval={t}"));
+    }
+    if cli.vtk {
+        o.push("output.vtk=true".into());
     }
     o
 }

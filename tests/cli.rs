@@ -331,3 +331,54 @@ fn animate_writes_every_frame_into_one_animated_png() {
     let o = headless("cases/drop_ptt.toml", &scratch("animate_none"), &["--animate"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 }
+
+/// `--vtk` output as VTK's own reader sees it (the `vtk` Python package, which `.ci/run`
+/// installs): the last file holds every fluid particle of the run's final state, first in order,
+/// with the named arrays, and the fluid's τ_xx and positions are the state's to the last bit.
+#[test]
+fn vtk_files_read_back_with_vtk_match_the_state() {
+    let out = scratch("vtk");
+    let sets = ["discretisation.spacing=8e-4", "time.end=0.03", "output.frame_interval=0.01"];
+    let mut args: Vec<&str> = vec!["--vtk"];
+    sets.iter().for_each(|s| args.extend(["--set", s]));
+    let o = headless("cases/drop_axisymmetric.toml", &out, &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+
+    let case = ptt_sph::case::Case::load(
+        Path::new("cases/drop_axisymmetric.toml"),
+        &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
+    )
+    .unwrap();
+    let solver = ptt_sph::headless::simulate(&case, |_| {}).unwrap();
+    let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
+    let last =
+        pvd.lines().filter_map(|l| l.split("file=\"").nth(1)).next_back().unwrap().trim_end_matches("\"/>");
+    assert_eq!(pvd.matches("<DataSet").count(), 5, "t = 0, 0.01, 0.02, 0.03 and the last step: {pvd}");
+
+    let python = Command::new("python3")
+        .arg("tests/support/read_vtp.py")
+        .arg(out.join(last))
+        .args(["tau_xx", "kind"])
+        .output()
+        .expect("python3 runs (.ci/run installs it with the vtk package)");
+    assert!(python.status.success(), "python3 -m pip install vtk: {}", stderr(&python));
+    let read: serde_json::Value = serde_json::from_slice(&python.stdout).unwrap();
+    let arrays: Vec<&str> = read["arrays"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
+    for name in ["velocity", "p", "rho", "tau_xx", "tau_xy", "tau_yy", "tau_tt", "tr_tau", "kind", "r", "z"] {
+        assert!(arrays.contains(&name), "{name} missing from {arrays:?}");
+    }
+    let n = solver.n_fluid();
+    let kind: Vec<i64> = read["kind"].as_array().unwrap().iter().map(|k| k.as_i64().unwrap()).collect();
+    assert_eq!(read["points"], read["verts"]);
+    assert_eq!(kind.len(), read["points"].as_u64().unwrap() as usize);
+    assert_eq!(kind.iter().filter(|&&k| k == 0).count(), n);
+    assert!(
+        kind[..n].iter().all(|&k| k == 0) && kind.contains(&1) && kind.contains(&2),
+        "fluid, wall, images"
+    );
+    for i in 0..n {
+        assert_eq!(read["tau_xx"][i].as_f64().unwrap(), solver.state.tau[i].x_axis.x, "tau_xx of {i}");
+        assert_eq!(read["coordinates"][i][0].as_f64().unwrap(), solver.state.x[i].x, "x of {i}");
+        assert_eq!(read["coordinates"][i][1].as_f64().unwrap(), solver.state.x[i].y, "y of {i}");
+    }
+}

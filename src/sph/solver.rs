@@ -503,18 +503,25 @@ impl Solver {
                     None => self.mass / self.params.eos.rho0,
                     Some(_) => self.volume(i),
                 };
-                Image { x: wall.reflect(s.x[i]), v: wall.mirror_velocity(s.v[i]), tau: s.tau[i], volume }
+                let (x, v) = (wall.reflect(s.x[i]), wall.mirror_velocity(s.v[i]));
+                Image { x, v, tau: s.tau[i], rho: s.rho[i], volume }
             })
             .collect();
         if let Some(axis) = self.params.axisymmetry {
-            let fluid =
-                (0..s.len()).map(|i| Image { x: s.x[i], v: s.v[i], tau: s.tau[i], volume: self.volume(i) });
+            let fluid = (0..s.len()).map(|i| Image {
+                x: s.x[i],
+                v: s.v[i],
+                tau: s.tau[i],
+                rho: s.rho[i],
+                volume: self.volume(i),
+            });
             let near: Vec<Image> =
                 fluid.chain(images.iter().copied()).filter(|m| axis.radius(m.x) < reach).collect();
             images.extend(near.into_iter().map(|m| Image {
                 x: axis.reflect(m.x),
                 v: axis.reflect(m.v),
                 tau: axis.reflect_tensor(m.tau),
+                rho: m.rho,
                 volume: m.volume,
             }));
         }
@@ -574,12 +581,14 @@ impl Solver {
     }
 }
 
-/// A particle image beyond a wall or the axis: position, velocity, polymer stress and area.
+/// A particle image beyond a wall or the axis: position, velocity, polymer stress, density and area.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Image {
     pub x: DVec2,
     pub v: DVec2,
     pub tau: DMat2,
+    /// The source's density (a mirror and a ghost take their source's ρ).
+    pub rho: Real,
     pub volume: Real,
 }
 
