@@ -305,6 +305,9 @@ pub struct Output {
     /// Write the particles for ParaView at every frame time (`vtk/`, `particles.pvd`).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub vtk: bool,
+    /// Simulated time between checkpoints (`checkpoint.bin`, for `--restart`) [s]; none when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_interval: Option<Real>,
 }
 
 /// `[guard]`: divergence thresholds.
@@ -755,6 +758,9 @@ impl Case {
         }
         positive("output.probe_interval", self.output.probe_interval)?;
         positive("output.frame_interval", self.output.frame_interval)?;
+        if let Some(t) = self.output.checkpoint_interval {
+            positive("output.checkpoint_interval", t)?;
+        }
         for &t in &self.output.profile_times {
             if !(t.is_finite() && t >= 0.0) {
                 return Err(invalid("output.profile_times", t, "times must be ≥ 0"));

@@ -164,6 +164,7 @@ fn run_point(
         overwrite: true,
         frames: frames.then(FrameSettings::default),
         animate: false,
+        stop_at: None,
     };
     let end = case.time.end;
     match progress.run(label, |report| headless::run(case, &opts, |t| report(t / end))) {

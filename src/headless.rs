@@ -2,8 +2,10 @@
 
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::case::{Case, Geometry, Physics, TimeStepLimits};
+use crate::checkpoint::{Checkpoint, RunProgress};
 use crate::scenario;
 use crate::sph::{Divergence, Indicators, Real, Solver};
+use crate::vtk::VtkWriter;
 use anyhow::Context;
 use serde::Serialize;
 use std::fs::{self, File};
@@ -20,6 +22,8 @@ pub struct RunOptions {
     pub frames: Option<crate::render::FrameSettings>,
     /// Join the frames into `animation.png` (an animated PNG) at the end.
     pub animate: bool,
+    /// Stop at this simulated time with a checkpoint (`checkpoint.bin`) instead of at the end.
+    pub stop_at: Option<Real>,
 }
 
 /// How a run ended.
@@ -27,7 +31,17 @@ pub struct RunOptions {
 #[serde(tag = "status", rename_all = "kebab-case")]
 pub enum Status {
     Completed,
-    Diverged { diagnosis: String, step: u64, time: Real, particle: usize, quantity: String },
+    Diverged {
+        diagnosis: String,
+        step: u64,
+        time: Real,
+        particle: usize,
+        quantity: String,
+    },
+    /// Stopped at `--stop-at` with a checkpoint to continue from (`--restart`).
+    Stopped {
+        checkpoint: PathBuf,
+    },
 }
 
 /// `summary.json`.
@@ -94,6 +108,16 @@ pub struct CsvWriter {
 }
 
 impl CsvWriter {
+    /// Continues a file whose rows so far are `text` (header included): writes them, then appends.
+    pub fn resume(path: &Path, text: &str) -> anyhow::Result<Self> {
+        let columns = text.lines().next().map_or(0, |h| h.split(',').count());
+        let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+        let mut w = Self { out: BufWriter::new(file), columns };
+        w.out.write_all(text.as_bytes())?;
+        w.out.flush()?;
+        Ok(w)
+    }
+
     pub fn create(path: &Path, header: &[&str]) -> anyhow::Result<Self> {
         let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
         let mut w = Self { out: BufWriter::new(file), columns: header.len() };
@@ -160,69 +184,108 @@ pub enum RunError {
     Io(anyhow::Error),
 }
 
+/// Where a run starts: the case's initial state, or a checkpoint of that case.
+pub enum Start {
+    Initial,
+    Checkpoint(Box<Checkpoint>),
+}
+
 /// Runs a validated case to its end time, writing into `opts.out`.
-pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Result<Summary, RunError> {
+pub fn run(case: &Case, opts: &RunOptions, progress: impl FnMut(Real)) -> Result<Summary, RunError> {
+    run_from(case, opts, Start::Initial, progress)
+}
+
+/// Runs a case from `start` to its end time (or to `opts.stop_at`), writing into `opts.out`. A run
+/// resumed from a checkpoint writes the same files, byte for byte, as one that never stopped.
+pub fn run_from(
+    case: &Case,
+    opts: &RunOptions,
+    start: Start,
+    mut progress: impl FnMut(Real),
+) -> Result<Summary, RunError> {
     prepare_output(&opts.out, &case.name, opts.overwrite).map_err(RunError::Output)?;
     let started = Instant::now();
-    let mut solver = scenario::build(case);
-    let mut reference = Reference::for_case(case);
-    let initial_mass = solver.total_mass();
     let io = RunError::Io;
-
-    let first = probes::probes(case, &solver, reference.as_ref());
-    let header: Vec<&str> = first.values.iter().map(|(n, _)| *n).collect();
-    let mut probe_csv = CsvWriter::create(&opts.out.join("probes.csv"), &header).map_err(io)?;
-    let write_probe =
-        |w: &mut CsvWriter, row: &ProbeRow| w.row(&row.values.iter().map(|(_, v)| *v).collect::<Vec<_>>());
-    write_probe(&mut probe_csv, &first).map_err(io)?;
-    let channel_height = match case.geometry() {
-        Geometry::Channel(c) => Some(c.height),
-        Geometry::Pipe(p) => Some(p.radius),
-        Geometry::Drop(_) => None,
-    };
-    let mut profile_csv = match channel_height {
-        Some(_) => Some(
-            CsvWriter::create(
-                &opts.out.join("profiles.csv"),
-                &["t", "y", "u", "tau_xy", "tau_xx", "tau_yy", "u_ref"],
-            )
-            .map_err(io)?,
-        ),
-        None => None,
-    };
-    let mut frames = match &opts.frames {
-        Some(settings) => {
-            Some(crate::render::FrameWriter::new(&opts.out, settings.clone(), case).map_err(io)?)
+    let (mut solver, mut reference, resumed) = match start {
+        Start::Initial => (scenario::build(case), Reference::for_case(case), None),
+        Start::Checkpoint(cp) => {
+            let Checkpoint { solver, run, .. } = *cp;
+            let mut reference = Reference::for_case(case);
+            if let Some(r) = reference.as_mut() {
+                r.restore(run.reference.clone());
+            }
+            (Solver::resume(scenario::params(case), solver), reference, Some(run))
         }
-        None => None,
     };
-    if let Some(f) = frames.as_mut() {
-        f.write(&solver).map_err(io)?;
-    }
-    let mut vtk = match case.output.vtk {
-        true => Some(crate::vtk::VtkWriter::new(&opts.out).map_err(io)?),
-        false => None,
-    };
-    if let Some(v) = vtk.as_mut() {
-        v.write(&solver, case).map_err(io)?;
-    }
-
-    let dt = solver.params.dt;
-    let n_steps = case.steps();
-    let probe_every = ((case.output.probe_interval / dt).round() as u64).max(1);
-    let frame_every = ((case.output.frame_interval / dt).round() as u64).max(1);
-    let mut profile_times: Vec<Real> = case.output.profile_times.clone();
-    profile_times.sort_by(Real::total_cmp);
-    let mut next_profile = 0;
-    let mut max_err: Option<Real> = None;
+    let initial_mass = resumed.as_ref().map_or_else(|| solver.total_mass(), |r| r.initial_mass);
     let u_scale = case.physics().velocity_scale;
+    let mut max_err: Option<Real> = resumed.as_ref().and_then(|r| r.max_u_p2_error);
     let track = |row: &ProbeRow, max_err: &mut Option<Real>| {
         if let (Some(u), Some(r)) = (row.get("u_p2"), row.get("u_p2_ref")) {
             let e = (u - r).abs() / u_scale;
             *max_err = Some(max_err.map_or(e, |m: Real| m.max(e)));
         }
     };
-    track(&first, &mut max_err);
+    let write_probe =
+        |w: &mut CsvWriter, row: &ProbeRow| w.row(&row.values.iter().map(|(_, v)| *v).collect::<Vec<_>>());
+
+    let probes_path = opts.out.join("probes.csv");
+    let mut probe_csv = match &resumed {
+        None => {
+            let first = probes::probes(case, &solver, reference.as_ref());
+            let header: Vec<&str> = first.values.iter().map(|(n, _)| *n).collect();
+            let mut w = CsvWriter::create(&probes_path, &header).map_err(io)?;
+            write_probe(&mut w, &first).map_err(io)?;
+            track(&first, &mut max_err);
+            w
+        }
+        Some(r) => CsvWriter::resume(&probes_path, &r.probes_csv).map_err(io)?,
+    };
+    let channel_height = match case.geometry() {
+        Geometry::Channel(c) => Some(c.height),
+        Geometry::Pipe(p) => Some(p.radius),
+        Geometry::Drop(_) => None,
+    };
+    let profiles_path = opts.out.join("profiles.csv");
+    let mut profile_csv = match (channel_height, resumed.as_ref().and_then(|r| r.profiles_csv.as_ref())) {
+        (None, _) => None,
+        (Some(_), Some(text)) => Some(CsvWriter::resume(&profiles_path, text).map_err(io)?),
+        (Some(_), None) => Some(
+            CsvWriter::create(&profiles_path, &["t", "y", "u", "tau_xy", "tau_xx", "tau_yy", "u_ref"])
+                .map_err(io)?,
+        ),
+    };
+    let frames_before = resumed.as_ref().map_or(0, |r| r.frames_written);
+    let mut frames = match &opts.frames {
+        Some(settings) => Some(
+            crate::render::FrameWriter::resume(&opts.out, settings.clone(), case, frames_before)
+                .map_err(io)?,
+        ),
+        None => None,
+    };
+    let mut vtk = match (case.output.vtk, &resumed) {
+        (false, _) => None,
+        (true, None) => Some(VtkWriter::new(&opts.out).map_err(io)?),
+        (true, Some(r)) => Some(VtkWriter::resume(&opts.out, r.vtk_series.clone()).map_err(io)?),
+    };
+    if resumed.is_none() {
+        if let Some(f) = frames.as_mut() {
+            f.write(&solver).map_err(io)?;
+        }
+        if let Some(v) = vtk.as_mut() {
+            v.write(&solver, case).map_err(io)?;
+        }
+    }
+
+    let dt = solver.params.dt;
+    let n_steps = case.steps();
+    let every = |interval: Real| ((interval / dt).round() as u64).max(1);
+    let (probe_every, frame_every) = (every(case.output.probe_interval), every(case.output.frame_interval));
+    let checkpoint_every = case.output.checkpoint_interval.map(every);
+    let checkpoint_path = opts.out.join("checkpoint.bin");
+    let mut profile_times: Vec<Real> = case.output.profile_times.clone();
+    profile_times.sort_by(Real::total_cmp);
+    let mut next_profile = resumed.as_ref().map_or(0, |r| r.next_profile);
 
     let mut status = Status::Completed;
     let mut divergence = None;
@@ -269,6 +332,36 @@ pub fn run(case: &Case, opts: &RunOptions, mut progress: impl FnMut(Real)) -> Re
             if let Some(v) = vtk.as_mut() {
                 v.write(&solver, case).map_err(io)?;
             }
+        }
+        let stop = opts.stop_at.is_some_and(|t| solver.time + 0.5 * dt >= t) && !last;
+        let due = checkpoint_every.is_some_and(|k| solver.step.is_multiple_of(k) || last);
+        if stop || due {
+            let read = |path: &Path| {
+                fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
+            };
+            let checkpoint = Checkpoint {
+                program_version: env!("CARGO_PKG_VERSION").to_string(),
+                case_toml: case.to_toml().map_err(|e| io(e.into()))?,
+                solver: solver.saved(),
+                run: RunProgress {
+                    probes_csv: read(&probes_path).map_err(io)?,
+                    profiles_csv: match profile_csv {
+                        Some(_) => Some(read(&profiles_path).map_err(io)?),
+                        None => None,
+                    },
+                    next_profile,
+                    max_u_p2_error: max_err,
+                    initial_mass,
+                    frames_written: frames.as_ref().map_or(frames_before, |f| f.written()),
+                    vtk_series: vtk.as_ref().map_or_else(Vec::new, |v| v.series().to_vec()),
+                    reference: reference.as_ref().and_then(Reference::saved),
+                },
+            };
+            checkpoint.write(&checkpoint_path).map_err(io)?;
+        }
+        if stop {
+            status = Status::Stopped { checkpoint: checkpoint_path.clone() };
+            break;
         }
     }
 

@@ -7,6 +7,7 @@ pub mod analysis;
 pub mod bench;
 pub mod builtin;
 pub mod case;
+pub mod checkpoint;
 pub mod figures;
 pub mod headless;
 pub mod render;

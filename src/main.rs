@@ -2,6 +2,7 @@
 
 use clap::Parser;
 use ptt_sph::case::Case;
+use ptt_sph::checkpoint::Checkpoint;
 use ptt_sph::headless::{self, RunError, RunOptions};
 use ptt_sph::render::{Field, FrameSettings};
 use std::path::PathBuf;
@@ -62,6 +63,14 @@ struct Cli {
     /// Field the particles are coloured by: speed, u, v, p, rho, tau_xx, tau_xy, tau_yy, tr_tau.
     #[arg(long, default_value = "speed", value_parser = parse_field)]
     field: Field,
+    /// Stop at this simulated time [s] with a checkpoint (checkpoint.bin in the output folder), to
+    /// continue later with --restart.
+    #[arg(long, value_name = "T")]
+    stop_at: Option<f64>,
+    /// Continue a run from a checkpoint (the case is the checkpoint's; a CASE given must be the
+    /// same case; only its end time may differ).
+    #[arg(long, value_name = "FILE")]
+    restart: Option<PathBuf>,
     /// Replace another case's results in the output folder.
     #[arg(long)]
     overwrite: bool,
@@ -340,19 +349,45 @@ fn overrides(cli: &Cli) -> Vec<String> {
 }
 
 fn headless_main(cli: &Cli) -> ExitCode {
-    let Some(path) = &cli.case else {
-        eprintln!(
-            "error: --headless needs a CASE file or built-in case name, e.g. ptt-sph --headless drop_ptt (built in: {})",
-            ptt_sph::builtin::names()
-        );
-        return ExitCode::from(EXIT_INVALID);
+    let checkpoint = match &cli.restart {
+        Some(path) => match Checkpoint::read(path) {
+            Ok(c) => Some((path, c)),
+            Err(e) => {
+                eprintln!("error: --restart: {e}");
+                return ExitCode::from(EXIT_INVALID);
+            }
+        },
+        None => None,
     };
-    let case = match Case::open(path, &overrides(cli)) {
+    let case = match (&cli.case, &checkpoint) {
+        (Some(spec), _) => Case::open(spec, &overrides(cli)),
+        (None, Some((path, c))) => {
+            Case::from_toml(&c.case_toml, &format!("checkpoint {}", path.display()), "", &overrides(cli))
+        }
+        (None, None) => {
+            eprintln!(
+                "error: --headless needs a CASE file or built-in case name, e.g. ptt-sph --headless drop_ptt (built in: {})",
+                ptt_sph::builtin::names()
+            );
+            return ExitCode::from(EXIT_INVALID);
+        }
+    };
+    let case = match case {
         Ok(c) => c,
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(EXIT_INVALID);
         }
+    };
+    if let Some((path, c)) = &checkpoint
+        && let Err(e) = c.check_case(path, &case)
+    {
+        eprintln!("error: --restart: {e}");
+        return ExitCode::from(EXIT_INVALID);
+    }
+    let start = match checkpoint {
+        Some((_, c)) => headless::Start::Checkpoint(Box::new(c)),
+        None => headless::Start::Initial,
     };
     let out = cli.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&case.name));
     let frames = (!cli.no_frames).then(|| FrameSettings {
@@ -361,20 +396,36 @@ fn headless_main(cli: &Cli) -> ExitCode {
         field: cli.field,
         ..FrameSettings::default()
     });
-    let opts = RunOptions { out: out.clone(), overwrite: cli.overwrite, frames, animate: cli.animate };
+    let opts = RunOptions {
+        out: out.clone(),
+        overwrite: cli.overwrite,
+        frames,
+        animate: cli.animate,
+        stop_at: cli.stop_at,
+    };
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}%  t = {msg}  eta {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let end = case.time.end;
-    let result = headless::run(&case, &opts, |t| {
+    let result = headless::run_from(&case, &opts, start, |t| {
         bar.set_position((1000.0 * t / end) as u64);
         bar.set_message(format!("{t:.5} s"));
     });
     bar.finish_and_clear();
     match result {
         Ok(s) => {
+            if let headless::Status::Stopped { checkpoint } = &s.status {
+                say!(
+                    "{}: stopped at t = {:.6} s (step {}); continue with: ptt-sph --headless --restart {}",
+                    s.case_name,
+                    s.simulated_time,
+                    s.steps,
+                    checkpoint.display()
+                );
+                return ExitCode::SUCCESS;
+            }
             say!(
                 "{}: {} steps to t = {:.6} s in {:.1} s wall ({} fluid particles); results in {}",
                 s.case_name,

@@ -156,7 +156,25 @@ pub struct LineReference {
     pub time: Real,
 }
 
+/// The evolving values of a [`LineReference`] (checkpoints).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct LineState {
+    time: Real,
+    u: Vec<Real>,
+    tau: Vec<(Real, Real)>,
+}
+
 impl LineReference {
+    pub fn saved(&self) -> LineState {
+        LineState { time: self.time, u: self.u.clone(), tau: self.tau.clone() }
+    }
+
+    /// Continues from [`LineReference::saved`] of a reference with the same grid.
+    pub fn restore(&mut self, saved: LineState) {
+        debug_assert_eq!((saved.u.len(), saved.tau.len()), (self.u.len(), self.tau.len()));
+        (self.time, self.u, self.tau) = (saved.time, saved.u, saved.tau);
+    }
+
     pub fn new(channel: Channel, cells: usize) -> Self {
         Self {
             channel,

@@ -1,6 +1,6 @@
 //! What a run measures: point values and profiles in the channel, width and centroid of the drop.
 
-use super::analytical::{Channel, LineReference};
+use super::analytical::{Channel, LineReference, LineState};
 use super::pipe::Pipe;
 use crate::case::{Case, Geometry};
 use crate::sph::neighbours::NeighbourList;
@@ -116,6 +116,20 @@ impl Reference {
     pub fn advance_to(&mut self, t: Real) {
         if let Reference::Line(l) = self {
             l.advance_to(t);
+        }
+    }
+
+    /// The evolving values of a time-stepped reference (checkpoints); `None` for the series.
+    pub fn saved(&self) -> Option<LineState> {
+        match self {
+            Reference::Line(l) => Some(l.saved()),
+            _ => None,
+        }
+    }
+
+    pub fn restore(&mut self, saved: Option<LineState>) {
+        if let (Reference::Line(l), Some(s)) = (self, saved) {
+            l.restore(s);
         }
     }
 

@@ -431,9 +431,14 @@ pub struct FrameWriter {
 
 impl FrameWriter {
     pub fn new(out: &Path, settings: FrameSettings, case: &Case) -> anyhow::Result<Self> {
+        Self::resume(out, settings, case, 0)
+    }
+
+    /// A writer whose next frame is number `written` (a resumed run).
+    pub fn resume(out: &Path, settings: FrameSettings, case: &Case, written: usize) -> anyhow::Result<Self> {
         let dir = out.join("frames");
         std::fs::create_dir_all(&dir)?;
-        Ok(Self { dir, settings, case: case.clone(), written: 0 })
+        Ok(Self { dir, settings, case: case.clone(), written })
     }
 
     pub fn write(&mut self, solver: &Solver) -> anyhow::Result<()> {

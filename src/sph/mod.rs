@@ -30,7 +30,8 @@ pub use eos::Eos;
 pub use kernel::Quintic;
 pub use neighbours::PeriodicX;
 pub use solver::{
-    Divergence, FluidState, Guard, Image, Indicators, Params, Quantity, Solver, StageTimings, WallStress,
+    Divergence, FluidState, Guard, Image, Indicators, Params, Quantity, SavedSolver, Solver, StageTimings,
+    WallStress,
 };
 pub use walls::Wall;
 

@@ -112,7 +112,7 @@ impl Guard {
 /// The evolving state: the fluid particles, and the wall dummies' polymer stress when it is
 /// integrated ([`WallStress::Constitutive`]; empty otherwise). Axisymmetric runs add each
 /// particle's hoop stress τ_θθ and its fixed ring mass (both empty in planar runs).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FluidState {
     pub x: Vec<DVec2>,
     pub v: Vec<DVec2>,
@@ -388,6 +388,17 @@ struct PairKernel {
     grad_w: DVec2,
 }
 
+/// A solver's evolving values, as [`Solver::saved`] gives them (checkpoints).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SavedSolver {
+    pub state: FluidState,
+    pub time: Real,
+    pub step: u64,
+    accel: Vec<DVec2>,
+    min_pair: Real,
+    built_at: Vec<DVec2>,
+}
+
 /// The solver: state, parameters and scratch memory.
 #[derive(Clone, Debug)]
 pub struct Solver {
@@ -433,6 +444,44 @@ impl Solver {
         });
         let nearest = scratch.sums[..scratch.n_fluid].iter().fold(Real::INFINITY, |r, t| r.min(t.nearest));
         solver.min_pair = nearest / solver.params.spacing;
+        solver.timings = StageTimings::default();
+        solver
+    }
+
+    /// What a later run needs to continue this one bit for bit: the state, the clock, the
+    /// acceleration of the next first kick, and the positions of the last neighbour rebuild (the
+    /// lists, mirrors and ghosts are rebuilt from them exactly as they were).
+    pub fn saved(&self) -> SavedSolver {
+        SavedSolver {
+            state: self.state.clone(),
+            time: self.time,
+            step: self.step,
+            accel: self.accel.clone(),
+            min_pair: self.min_pair,
+            built_at: self.scratch.built_at.clone(),
+        }
+    }
+
+    /// Continues a run from [`Solver::saved`] with the parameters of the same case.
+    pub fn resume(params: Params, saved: SavedSolver) -> Self {
+        let mass = params.eos.rho0 * params.spacing * params.spacing;
+        let SavedSolver { state, time, step, accel, min_pair, built_at } = saved;
+        let mut solver = Self {
+            mass,
+            accel,
+            state,
+            params,
+            time,
+            step,
+            timings: StageTimings::default(),
+            scratch: Scratch::default(),
+            min_pair,
+        };
+        // The neighbour lists, mirror set and axis ghosts as the last rebuild made them: from the
+        // fluid positions of that moment (the other fields do not enter a rebuild).
+        let at_rebuild = FluidState { x: built_at, ..solver.state.clone() };
+        let Self { params, mass, scratch, timings, .. } = &mut solver;
+        Team::scope(|team| locate(team, params, *mass, &at_rebuild, scratch, timings, true));
         solver.timings = StageTimings::default();
         solver
     }
