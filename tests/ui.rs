@@ -115,7 +115,10 @@ fn saved_frame_equals_the_headless_frame() {
     let saved = image::open(dir.join(format!("frame_{:06}.png", frame.snapshot.step)))
         .expect("saved frame")
         .to_rgba8();
-    let headless = render(&frame.snapshot, &FrameSettings::default());
+    // The picture as shown: the headless renderer with the explorer's fitted view.
+    let mut shown = (*frame.snapshot).clone();
+    shown.view = h.state().shown_view().expect("a view");
+    let headless = render(&shown, &FrameSettings::default());
     assert!(saved == headless, "the explorer's saved frame differs from the headless renderer's");
 }
 
@@ -217,4 +220,138 @@ fn keyboard_shortcuts_pause_step_and_restart() {
     h.run();
     let sent: Vec<Command> = commands.try_iter().collect();
     assert!(matches!(sent.as_slice(), [Command::SetModel(_), Command::Restart]), "{sent:?}");
+}
+
+/// The fitted view holds every fluid particle, and the plate beneath, with a margin of at least r₀.
+#[test]
+fn the_view_fits_the_fluid_with_a_margin() {
+    let (_, frame) = fixed_frame();
+    let (app, _commands) = explorer();
+    let mut h = harness(app);
+    h.run();
+    let (lo, hi) = h.state().shown_view().expect("a view");
+    let r0 = frame.snapshot.spacing;
+    for x in &frame.snapshot.x {
+        assert!(
+            x.x - lo.x >= r0 && hi.x - x.x >= r0 && x.y - lo.y >= r0 && hi.y - x.y >= r0,
+            "{x} near {lo}–{hi}"
+        );
+    }
+    assert!(lo.y < 0.0, "the plate's surface y = 0 is in view");
+    // Much tighter than the case's frame box, which is five drop diameters wide.
+    assert!(hi.x - lo.x < 0.5 * (frame.snapshot.view.1.x - frame.snapshot.view.0.x));
+}
+
+/// An explorer on a live solver thread; returns it with the thread's handle.
+fn live(sets: &[&str]) -> (Harness<'static, Explorer>, std::thread::JoinHandle<()>) {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let case = Case::load(Path::new("cases/drop_ptt.toml"), &sets).expect("valid case");
+    let (command_tx, command_rx) = mpsc::channel();
+    let (frame_tx, frame_rx) = mpsc::sync_channel(4);
+    let worker_case = case.clone();
+    let thread = std::thread::spawn(move || worker::run(worker_case, command_rx, frame_tx, || {}));
+    (harness(Explorer::new(command_tx, frame_rx, &case, None)), thread)
+}
+
+/// Steps the window until `done` holds (at most 60 s).
+fn until(h: &mut Harness<'static, Explorer>, what: &str, done: impl Fn(&Explorer) -> bool) {
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    while !done(h.state()) {
+        assert!(std::time::Instant::now() < deadline, "timed out waiting for {what}");
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    h.run();
+}
+
+fn close(h: Harness<'static, Explorer>, thread: std::thread::JoinHandle<()>) {
+    drop(h); // hangs up the channels, which ends the solver thread
+    thread.join().unwrap();
+}
+
+#[test]
+fn after_a_restart_at_a_higher_epsilon_every_run_stays_inside_the_plots() {
+    let (mut h, thread) = live(&["discretisation.spacing=8e-4", "time.end=0.034"]);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("explorer_record");
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().set_out_dir(dir.clone());
+    h.get_by_label("Record").click();
+    until(&mut h, "the first run to end", |a| a.status().finished);
+    h.get_by_label("Stop recording").click();
+    h.run();
+    // The recording of the first run: an animated PNG of the frames shown.
+    let message = format!("{:?}", h.state().message);
+    assert!(message.contains("recording_000.png") && message.contains("frames"), "{message}");
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "ε").set_value_accesskit(0.75);
+    h.run();
+    h.get_by_label("Restart").click();
+    until(&mut h, "the second run", |a| !a.previous.is_empty() && a.status().finished);
+    for _ in 0..3 {
+        h.run(); // the plots take in the last samples
+    }
+    let app = h.state();
+    assert_eq!(app.previous.len(), 1);
+    let [(wx, wy), (vx, vy)] = [app.plot_bounds[0], app.plot_bounds[1]];
+    for run in app.previous.iter().chain([&app.current]) {
+        for s in &run.samples {
+            let inside = |v: f64, r: [f64; 2]| (r[0]..=r[1]).contains(&v);
+            assert!(
+                inside(s.t, wx) && inside(s.width, wy),
+                "{}: width {} at t = {} outside {wx:?} {wy:?}",
+                run.label,
+                s.width,
+                s.t
+            );
+            assert!(
+                inside(s.t, vx) && inside(s.velocity, vy),
+                "{}: v {} at t = {} outside {vx:?} {vy:?}",
+                run.label,
+                s.velocity,
+                s.t
+            );
+        }
+    }
+    assert!(app.current.label.contains("ε=0.75"), "{}", app.current.label);
+    close(h, thread);
+}
+
+#[test]
+fn the_caption_shows_a_new_epsilon_at_once_while_paused() {
+    let (mut h, thread) = live(&["discretisation.spacing=8e-4"]);
+    h.get_by_label("Pause").click();
+    until(&mut h, "a first frame", |a| a.caption().is_some());
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, "ε").set_value_accesskit(0.4);
+    until(&mut h, "the caption with ε = 0.4", |a| a.caption().is_some_and(|c| c.contains("ε = 0.4")));
+    assert!(h.state().status().paused);
+    close(h, thread);
+}
+
+#[test]
+fn a_finished_run_goes_on_when_its_end_time_is_raised() {
+    let (mut h, thread) = live(&["discretisation.spacing=8e-4", "time.end=0.002"]);
+    until(&mut h, "the run to end", |a| a.status().finished);
+    let stopped_at = h.state().status().time;
+    assert!(stopped_at < 0.0021, "{stopped_at}");
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "end time").set_value_accesskit(0.004);
+    until(&mut h, "the run to reach the new end", |a| a.status().finished && a.status().time > 0.0039);
+    assert!(h.state().current.samples.iter().any(|s| s.t > 0.003), "the plots go on with the run");
+    close(h, thread);
+}
+
+#[test]
+fn a_saved_state_loads_back_where_it_was() {
+    let (mut h, thread) = live(&["discretisation.spacing=8e-4", "time.end=0.003"]);
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("explorer_state");
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().set_out_dir(dir.clone());
+    until(&mut h, "the run to end", |a| a.status().finished);
+    let saved = h.state().status().clone();
+    h.get_by_label("Save state").click();
+    until(&mut h, "the state saved", |a| format!("{:?}", a.message).contains("saved the state"));
+    h.get_by_label("Restart").click();
+    until(&mut h, "the restart", |a| a.status().step < saved.step);
+    h.get_by_label("Load state").click();
+    until(&mut h, "the state loaded", |a| format!("{:?}", a.message).contains("continuing from"));
+    assert_eq!((h.state().status().step, h.state().status().time), (saved.step, saved.time));
+    close(h, thread);
 }

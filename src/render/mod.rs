@@ -311,13 +311,18 @@ pub fn render(s: &Snapshot, settings: &FrameSettings) -> RgbaImage {
     let plot_h = h.saturating_sub(CAPTION_H) as Real;
     let map = ImageFromWorld::fit(s.view, 8.0, CAPTION_H as Real + 4.0, plot_w - 16.0, plot_h - 12.0);
     let radius = (0.5 * s.spacing * map.scale()).max(0.9);
-    for &x in &s.walls {
-        disc(&mut img, map.apply(x), radius, WALL);
+    // Particles beyond the view (a plate wider than the fitted view) stay out of the colour bar.
+    let beside_bar = |p: DVec2| p.x - radius < plot_w;
+    for p in s.walls.iter().map(|&x| map.apply(x)).filter(|&p| beside_bar(p)) {
+        disc(&mut img, p, radius, WALL);
     }
     let (lo, hi, diverging) = resolve_range(s, settings.field, settings.range);
     for i in 0..s.x.len() {
-        let t = (settings.field.value(s, i) - lo) / (hi - lo);
-        disc(&mut img, map.apply(s.x[i]), radius, colour(t, diverging));
+        let p = map.apply(s.x[i]);
+        if beside_bar(p) {
+            let t = (settings.field.value(s, i) - lo) / (hi - lo);
+            disc(&mut img, p, radius, colour(t, diverging));
+        }
     }
     if let Some([a, b]) = s.axis {
         dashed_line(&mut img, map.apply(a), map.apply(b), TEXT);

@@ -38,6 +38,8 @@ pub struct Controls {
     pub auto_range: bool,
     pub range: (Real, Real),
     pub case_path: String,
+    /// The run's end time [s].
+    pub end_time: Real,
 }
 
 /// What the particle texture was last rendered from: step, size in pixels, field, auto range,
@@ -56,8 +58,17 @@ pub struct Explorer {
     pub previous: Vec<Series>,
     pub message: Option<(String, bool)>,
     paused: bool,
-    /// Pan/zoom: the world rectangle shown, when the user moved away from the case's default.
+    /// Pan/zoom: the world rectangle shown, when the user moved away from the fitted view.
     view: Option<(DVec2, DVec2)>,
+    /// The world rectangle fitted to the fluid (and the walls beside it) since the run started:
+    /// it grows when the flow leaves it and never shrinks, so the picture does not jump.
+    fit: Option<(DVec2, DVec2)>,
+    /// Let the plots fit their data afresh (a new run started).
+    reset_plots: bool,
+    /// The plots' bounds as last drawn (x, y ranges), for tests.
+    pub plot_bounds: Vec<([Real; 2], [Real; 2])>,
+    /// Frames being recorded into an animation.
+    recording: Option<Recording>,
     texture: Option<egui::TextureHandle>,
     texture_key: Option<TextureKey>,
     /// Close the window after this many seconds (for CI).
@@ -70,6 +81,27 @@ pub struct Explorer {
     ui_seconds: Real,
     /// Solver steps/s of every frame received, reported on exit (median).
     solver_rates: Vec<Real>,
+}
+
+/// An animation being recorded: its folder, the frames so far, the solver step of the last one.
+struct Recording {
+    dir: PathBuf,
+    frames: Vec<PathBuf>,
+    last_step: Option<u64>,
+}
+
+/// The world rectangle that holds the fluid and the walls beside it (the plate under a drop),
+/// with a margin; the channel's and pipe's whole domain.
+fn fitted_view(s: &Snapshot, case: &Case) -> (DVec2, DVec2) {
+    if !matches!(case.geometry(), Geometry::Drop(_)) || s.x.is_empty() {
+        return s.view;
+    }
+    let (lo, hi) =
+        s.x.iter().fold((DVec2::INFINITY, DVec2::NEG_INFINITY), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    let beside = s.walls.iter().filter(|w| (lo.x..=hi.x).contains(&w.x));
+    let (lo, hi) = beside.fold((lo, hi), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    let margin = 0.08 * (hi - lo).max_element() + s.spacing;
+    (lo - DVec2::splat(margin), hi + DVec2::splat(margin))
 }
 
 fn label_of(case: &Case) -> String {
@@ -98,6 +130,7 @@ impl Explorer {
                 auto_range: true,
                 range: (0.0, 1.0),
                 case_path: String::new(),
+                end_time: case.time.end,
             },
             snapshot: None,
             case: Some(Arc::new(case.clone())),
@@ -107,6 +140,10 @@ impl Explorer {
             message: None,
             paused: false,
             view: None,
+            fit: None,
+            reset_plots: false,
+            plot_bounds: Vec::new(),
+            recording: None,
             texture: None,
             texture_key: None,
             exit_after,
@@ -135,6 +172,9 @@ impl Explorer {
                             self.previous.push(done);
                         }
                         self.current = Series { label: label_of(&frame.case), ..Series::default() };
+                        self.fit = None;
+                        self.reset_plots = true;
+                        self.controls.end_time = frame.case.time.end;
                     }
                     Event::Applied(t) => {
                         self.current.changes.push(*t);
@@ -142,6 +182,7 @@ impl Explorer {
                     }
                     Event::Refused(m) => self.message = Some((format!("refused: {m}"), true)),
                     Event::Diverged(m) => self.message = Some((m.clone(), true)),
+                    Event::Done(m) => self.message = Some((m.clone(), false)),
                 }
             }
             self.current.samples.extend_from_slice(&frame.samples);
@@ -153,9 +194,30 @@ impl Explorer {
                 self.solver_rates.push(frame.status.steps_per_s);
             }
             self.status = frame.status;
+            let fitted = fitted_view(&frame.snapshot, &frame.case);
+            self.fit = Some(match self.fit {
+                Some((lo, hi)) => (lo.min(fitted.0), hi.max(fitted.1)),
+                None => fitted,
+            });
             self.snapshot = Some(frame.snapshot);
             self.case = Some(frame.case);
+            self.record_frame();
         }
+    }
+
+    /// The caption of the picture shown (the parameters in force).
+    pub fn caption(&self) -> Option<&str> {
+        self.snapshot.as_deref().map(|s| s.caption.as_str())
+    }
+
+    /// The status of the last frame.
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
+    /// The world rectangle shown: the user's pan/zoom, else the fitted view.
+    pub fn shown_view(&self) -> Option<(DVec2, DVec2)> {
+        self.view.or(self.fit)
     }
 
     /// The whole window.
@@ -252,6 +314,34 @@ impl Explorer {
             if ui.button("Save case").clicked() {
                 self.save_case();
             }
+            if ui
+                .button("Save state")
+                .on_hover_text("A checkpoint: Load state or --restart continues it")
+                .clicked()
+            {
+                let path = self.out_dir.join("state.bin");
+                if self.ensure_out().is_some() {
+                    self.send(Command::SaveState(path));
+                }
+            }
+            if ui
+                .button("Load state")
+                .on_hover_text("Continue from the last saved state (or the .bin in the path field)")
+                .clicked()
+            {
+                let typed = self.controls.case_path.trim();
+                let path = if typed.ends_with(".bin") {
+                    PathBuf::from(typed)
+                } else {
+                    self.out_dir.join("state.bin")
+                };
+                self.view = None;
+                self.send(Command::LoadState(path));
+            }
+            let record = if self.recording.is_some() { "Stop recording" } else { "Record" };
+            if ui.button(record).on_hover_text("The frames shown, as one animated PNG").clicked() {
+                self.toggle_recording();
+            }
             if let Some((m, is_error)) = &self.message {
                 let colour = if *is_error { egui::Color32::LIGHT_RED } else { egui::Color32::LIGHT_GREEN };
                 ui.colored_label(colour, m);
@@ -272,7 +362,15 @@ impl Explorer {
                 s.steps_per_s,
                 s.mach,
                 self.ui_ms,
-                if s.diverged { "   DIVERGED" } else if s.paused { "   paused" } else { "" }
+                if s.diverged {
+                    "   DIVERGED"
+                } else if s.finished {
+                    "   finished (raise the end time to go on)"
+                } else if s.paused {
+                    "   paused"
+                } else {
+                    ""
+                }
             ));
             ui.label(stages.join("  "));
         });
@@ -302,7 +400,7 @@ impl Explorer {
         self.symmetry_ui(ui);
         ui.horizontal(|ui| {
             let mut chosen = None;
-            egui::ComboBox::from_id_salt("builtin").selected_text("Built-in case").show_ui(ui, |ui| {
+            egui::ComboBox::from_label("built-in case").selected_text("open…").show_ui(ui, |ui| {
                 for c in crate::builtin::CASES {
                     if ui.selectable_label(false, c.name).on_hover_text(c.summary()).clicked() {
                         chosen = Some(c.name);
@@ -384,6 +482,17 @@ impl Explorer {
         self.derived_ui(ui);
 
         ui.separator();
+        ui.heading("Run");
+        let mut end = self.controls.end_time;
+        let drag = egui::DragValue::new(&mut end).speed(0.001).range(1e-6..=1e6).suffix(" s");
+        let response = ui.horizontal(|ui| {
+            let label = ui.label("end time");
+            ui.add(drag).labelled_by(label.id)
+        });
+        if response.inner.on_hover_text("A finished run goes on when its end time is raised").changed() {
+            self.controls.end_time = end;
+            self.send(Command::SetEndTime(end));
+        }
         ui.heading("Resolution");
         let mut r0 = self.controls.spacing;
         let (lo, hi) = match self.case.as_deref().map(Case::geometry) {
@@ -474,30 +583,33 @@ impl Explorer {
         let is_drop = matches!(self.case.as_deref().map(Case::geometry), Some(Geometry::Drop(_)));
         let runs: Vec<&Series> = self.previous.iter().chain(std::iter::once(&self.current)).collect();
         let height = (ui.available_height() / 2.0 - 20.0).max(80.0);
-        let plot = |ui: &mut egui::Ui, id: &str, y: &str, lines: &[(&str, Extract)], reference: bool| {
+        let reset = std::mem::take(&mut self.reset_plots);
+        let mut bounds = Vec::new();
+        let mut plot = |ui: &mut egui::Ui, id: &str, y: &str, lines: &[(&str, Extract)], reference: bool| {
             ui.label(y);
-            Plot::new(id.to_string()).height(height).legend(Legend::default()).x_axis_label("t [s]").show(
-                ui,
-                |p| {
-                    for s in &runs {
-                        for (suffix, f) in lines {
-                            let name = if suffix.is_empty() {
-                                s.label.clone()
-                            } else {
-                                format!("{} {suffix}", s.label)
-                            };
-                            p.line(Line::new(name, s.points(f)));
-                        }
-                        for &t in &s.changes {
-                            p.vline(VLine::new("parameter change", t));
-                        }
+            let mut plot =
+                Plot::new(id.to_string()).height(height).legend(Legend::default()).x_axis_label("t [s]");
+            if reset {
+                plot = plot.reset();
+            }
+            let shown = plot.show(ui, |p| {
+                for s in &runs {
+                    for (suffix, f) in lines {
+                        let name =
+                            if suffix.is_empty() { s.label.clone() } else { format!("{} {suffix}", s.label) };
+                        p.line(Line::new(name, s.points(f)));
                     }
-                    if reference {
-                        let exact = self.current.points(|s| s.velocity_ref);
-                        p.line(Line::new("analytical", exact).style(egui_plot::LineStyle::dashed_dense()));
+                    for &t in &s.changes {
+                        p.vline(VLine::new("parameter change", t));
                     }
-                },
-            );
+                }
+                if reference {
+                    let exact = self.current.points(|s| s.velocity_ref);
+                    p.line(Line::new("analytical", exact).style(egui_plot::LineStyle::dashed_dense()));
+                }
+            });
+            let b = shown.transform.bounds();
+            bounds.push(([b.min()[0], b.max()[0]], [b.min()[1], b.max()[1]]));
         };
         if is_drop {
             plot(ui, "width", "drop width [m]", &[("", |s| Some(s.width))], false);
@@ -508,6 +620,7 @@ impl Explorer {
                 [("point 1", |s| Some(s.tau_xy_p1)), ("point 2", |s| Some(s.tau_xy_p2))];
             plot(ui, "tau", "τxy at points 1 and 2 [Pa]", &tau, false);
         }
+        self.plot_bounds = bounds;
     }
 
     fn frame_settings(&self, width: u32, height: u32) -> FrameSettings {
@@ -527,7 +640,7 @@ impl Explorer {
     fn shown_snapshot(&self) -> Option<Snapshot> {
         let s = self.snapshot.as_deref()?;
         let mut shown = s.clone();
-        if let Some(v) = self.view {
+        if let Some(v) = self.shown_view() {
             shown.view = v;
         }
         Some(shown)
@@ -648,6 +761,56 @@ impl Explorer {
             Ok(()) => (format!("saved {} (run it with --headless)", path.display()), false),
             Err(e) => (format!("{e:#}"), true),
         });
+    }
+
+    /// Starts a recording, or ends one and joins its frames into an animated PNG.
+    pub fn toggle_recording(&mut self) {
+        match self.recording.take() {
+            None => {
+                let Some(out) = self.ensure_out() else { return };
+                let n = (0..).find(|n| !out.join(format!("recording_{n:03}")).exists()).unwrap_or(0);
+                let dir = out.join(format!("recording_{n:03}"));
+                match std::fs::create_dir_all(&dir) {
+                    Ok(()) => {
+                        self.message = Some((format!("recording into {}", dir.display()), false));
+                        self.recording = Some(Recording { dir, frames: Vec::new(), last_step: None });
+                        self.record_frame();
+                    }
+                    Err(e) => self.message = Some((format!("cannot create {}: {e}", dir.display()), true)),
+                }
+            }
+            Some(r) => {
+                let path = r.dir.with_extension("png");
+                self.message = Some(match render::write_animation(&r.frames, &path) {
+                    Ok(()) => (format!("saved {} ({} frames)", path.display(), r.frames.len()), false),
+                    Err(e) => (format!("{e:#}"), true),
+                });
+            }
+        }
+    }
+
+    /// While recording: the snapshot shown, once per solver step, as the next PNG frame.
+    fn record_frame(&mut self) {
+        let Some(step) = self.snapshot.as_ref().map(|s| s.step) else { return };
+        if self.recording.as_ref().is_none_or(|r| r.last_step == Some(step)) {
+            return;
+        }
+        let Some(shown) = self.shown_snapshot() else { return };
+        let d = FrameSettings::default();
+        let img = render::render(&shown, &self.frame_settings(d.width, d.height));
+        let Some(r) = self.recording.as_mut() else { return };
+        let path = r.dir.join(format!("frame_{:06}.png", r.frames.len()));
+        match render::save_png_atomic(&img, &path) {
+            Ok(()) => {
+                r.frames.push(path);
+                r.last_step = Some(step);
+            }
+            Err(e) => {
+                self.message =
+                    Some((format!("recording stopped: cannot write {}: {e}", path.display()), true));
+                self.recording = None;
+            }
+        }
     }
 
     /// Sets where exports go (tests use a scratch folder).

@@ -4,9 +4,11 @@
 
 use crate::analysis::probes::{self, Reference};
 use crate::case::{ArtificialStressSpec, Case, Geometry, ModelName};
+use crate::checkpoint::{Checkpoint, CheckpointError, RunProgress};
 use crate::render::Snapshot;
 use crate::scenario;
 use crate::sph::{Real, Solver};
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::time::{Duration, Instant};
@@ -66,6 +68,12 @@ pub enum Command {
     SetSpacing(Real),
     /// Solver steps between published frames.
     SetStepsPerFrame(u32),
+    /// Change the end time; a finished run goes on when it is raised.
+    SetEndTime(Real),
+    /// Write the run's state to a checkpoint file (the format of `--restart`).
+    SaveState(PathBuf),
+    /// Continue from a checkpoint file (one of the explorer's or of a headless run).
+    LoadState(PathBuf),
 }
 
 /// One probe sample of the plots.
@@ -94,6 +102,8 @@ pub enum Event {
     Refused(String),
     /// The run diverged and stopped.
     Diverged(String),
+    /// Something was done that the user should see confirmed (a state saved).
+    Done(String),
 }
 
 /// Solver → UI: an immutable picture of the simulation and what changed since the last one.
@@ -117,6 +127,8 @@ pub struct Status {
     pub steps_per_s: Real,
     pub paused: bool,
     pub diverged: bool,
+    /// The run reached its end time (raising it goes on).
+    pub finished: bool,
     /// Mach number max|v|/c.
     pub mach: Real,
     /// Share of the step time per stage.
@@ -156,6 +168,33 @@ impl Run {
         let solver = scenario::build(&case);
         let reference = Reference::for_case(&case);
         Self { case, solver, reference, next_sample: 0.0 }
+    }
+
+    /// A run continued from a checkpoint file.
+    fn resumed(path: &Path) -> Result<Self, CheckpointError> {
+        let checkpoint = Checkpoint::read(path)?;
+        let case = checkpoint.case(path)?;
+        let mut reference = Reference::for_case(&case);
+        if let Some(r) = reference.as_mut() {
+            r.restore(checkpoint.run.reference);
+        }
+        let solver = Solver::resume(scenario::params(&case), checkpoint.solver);
+        Ok(Self { next_sample: solver.time, case, solver, reference })
+    }
+
+    /// Writes the state as a checkpoint (no files of a headless run travel with it).
+    fn save(&self, path: &Path) -> anyhow::Result<()> {
+        let checkpoint = Checkpoint {
+            program_version: env!("CARGO_PKG_VERSION").to_string(),
+            case_toml: self.case.to_toml()?,
+            solver: self.solver.saved(),
+            run: RunProgress {
+                initial_mass: self.solver.total_mass(),
+                reference: self.reference.as_ref().and_then(Reference::saved),
+                ..RunProgress::default()
+            },
+        };
+        checkpoint.write(path)
     }
 }
 
@@ -225,6 +264,32 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                     validated(c, &mut events);
                 }
                 Command::SetStepsPerFrame(n) => steps_per_frame = n.max(1),
+                Command::SetEndTime(t) => {
+                    let mut c = run.case.clone();
+                    c.time.end = t;
+                    match c.validate() {
+                        Ok(()) => run.case = c,
+                        Err(e) => events.push(Event::Refused(e.to_string())),
+                    }
+                }
+                Command::SaveState(path) => events.push(match run.save(&path) {
+                    Ok(()) => Event::Done(format!(
+                        "saved the state at t = {:.5} s to {}",
+                        run.solver.time,
+                        path.display()
+                    )),
+                    Err(e) => Event::Refused(format!("{e:#}")),
+                }),
+                Command::LoadState(path) => match Run::resumed(&path) {
+                    Ok(r) => {
+                        run = r;
+                        diverged = false;
+                        pending.clear();
+                        events.push(Event::Started);
+                        events.push(Event::Done(format!("continuing from {}", path.display())));
+                    }
+                    Err(e) => events.push(Event::Refused(e.to_string())),
+                },
             }
             if let Some(case) = start {
                 run = Run::new(case);
@@ -302,6 +367,7 @@ fn status(run: &Run, paused: bool, diverged: bool, rate: Real) -> Status {
         steps_per_s: rate,
         paused,
         diverged,
+        finished: s.time >= run.case.time.end,
         mach: s.indicators().max_speed / s.params.eos.c,
         stages: s
             .timings
