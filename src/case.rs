@@ -324,7 +324,46 @@ pub struct GuardSpec {
     pub min_pair_distance: Real,
 }
 
-/// The most fluid particles a case may ask for (memory: about 1 kB per particle with its pairs).
+/// Heap bytes a run needs per fluid particle: `ptt-sph bench` measures a peak of 1.1–2.1 kB
+/// (channels 1.1–1.2 kB, drops with their plate 2.0–2.1 kB); with a margin.
+pub const BYTES_PER_PARTICLE: Real = 2500.0;
+
+/// Where [`available_memory`] reads the memory a run may use.
+pub const MEMORY_SOURCE: &str = "MemAvailable of /proc/meminfo, or PTT_SPH_MEMORY=BYTES (K, M, G suffixes)";
+
+/// The memory a run may use [bytes]: `PTT_SPH_MEMORY` when set (e.g. `8G` on a shared machine),
+/// else what the system reports available; `None` when neither says.
+pub fn available_memory() -> Option<Real> {
+    if let Ok(v) = std::env::var("PTT_SPH_MEMORY") {
+        let v = v.trim();
+        let (digits, unit) = match v.char_indices().last() {
+            Some((i, c)) if c.is_ascii_alphabetic() => (&v[..i], c.to_ascii_uppercase()),
+            _ => (v, 'B'),
+        };
+        let factor = match unit {
+            'K' => 1e3,
+            'M' => 1e6,
+            'G' => 1e9,
+            _ => 1.0,
+        };
+        return digits.trim().parse::<Real>().ok().map(|n| n * factor);
+    }
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: Real = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// "1.2 MB", "41.3 GB".
+fn human_bytes(b: Real) -> String {
+    match b {
+        b if b >= 1e9 => format!("{:.1} GB", b / 1e9),
+        b if b >= 1e6 => format!("{:.1} MB", b / 1e6),
+        b => format!("{:.0} kB", b / 1e3),
+    }
+}
+
+/// The most fluid particles a case may ask for, whatever the machine.
 pub const MAX_PARTICLES: Real = 2e7;
 
 fn default_density_deviation() -> Real {
@@ -495,6 +534,43 @@ impl Case {
         }
         case.validate()?;
         Ok(case)
+    }
+
+    /// About how many fluid particles the case has: the fluid's area over r₀².
+    pub fn fluid_particles(&self) -> Real {
+        let area = match self.geometry() {
+            Geometry::Channel(c) => c.length * c.height,
+            Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => {
+                std::f64::consts::PI * 0.125 * d.diameter * d.diameter
+            }
+            Geometry::Drop(d) => std::f64::consts::PI * 0.25 * d.diameter * d.diameter,
+            Geometry::Pipe(p) => p.length * p.radius,
+        };
+        let r0 = self.discretisation.spacing;
+        area / (r0 * r0)
+    }
+
+    /// The heap a run of the case needs, estimated from its fluid particles [bytes].
+    pub fn memory_estimate(&self) -> Real {
+        self.fluid_particles() * BYTES_PER_PARTICLE
+    }
+
+    /// Refuses a case whose run would not fit in `available` bytes of memory.
+    pub fn check_memory(&self, available: Real) -> Result<(), CaseError> {
+        let need = self.memory_estimate();
+        if need <= available {
+            return Ok(());
+        }
+        Err(invalid(
+            "discretisation.spacing",
+            self.discretisation.spacing,
+            format!(
+                "too fine for this machine: the run needs about {} ({:.3e} particles × {BYTES_PER_PARTICLE:.0} bytes), more than the {} of memory available ({MEMORY_SOURCE})",
+                human_bytes(need),
+                self.fluid_particles(),
+                human_bytes(available),
+            ),
+        ))
     }
 
     /// The case as TOML text that `Case::from_toml` reads back.
@@ -729,15 +805,7 @@ impl Case {
                 }
             }
         }
-        let area = match self.geometry() {
-            Geometry::Channel(c) => c.length * c.height,
-            Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => {
-                std::f64::consts::PI * 0.125 * d.diameter * d.diameter
-            }
-            Geometry::Drop(d) => std::f64::consts::PI * 0.25 * d.diameter * d.diameter,
-            Geometry::Pipe(p) => p.length * p.radius,
-        };
-        let particles = area / (r0 * r0);
+        let particles = self.fluid_particles();
         if !particles.is_finite() || particles > MAX_PARTICLES {
             return Err(invalid(
                 "discretisation.spacing",

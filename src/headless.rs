@@ -59,6 +59,7 @@ pub struct Summary {
     pub threads: usize,
     pub stage_seconds: Vec<(String, Real)>,
     pub mass: MassBalance,
+    pub memory: MemoryUse,
     pub final_indicators: IndicatorsOut,
     pub reference: Option<String>,
     /// Largest |u_p2 − u_p2_ref| over the probe rows, in units of the velocity scale.
@@ -74,6 +75,14 @@ pub struct Summary {
 pub struct Particles {
     pub fluid: usize,
     pub wall: usize,
+}
+
+/// Heap memory: the case's estimate before the run, and the peak the run reached.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct MemoryUse {
+    pub estimated_bytes: Real,
+    pub peak_heap_bytes: usize,
+    pub peak_heap_bytes_per_particle: Real,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -205,6 +214,7 @@ pub fn run_from(
 ) -> Result<Summary, RunError> {
     prepare_output(&opts.out, &case.name, opts.overwrite).map_err(RunError::Output)?;
     let started = Instant::now();
+    let heap_before = crate::bench::memory::reset_peak();
     let io = RunError::Io;
     let (mut solver, mut reference, resumed) = match start {
         Start::Initial => (scenario::build(case), Reference::for_case(case), None),
@@ -391,6 +401,14 @@ pub fn run_from(
             .map(|(n, d)| (n.to_string(), d.as_secs_f64()))
             .collect(),
         mass: MassBalance { initial: initial_mass, r#final: solver.total_mass() },
+        memory: {
+            let peak = crate::bench::memory::peak().saturating_sub(heap_before);
+            MemoryUse {
+                estimated_bytes: case.memory_estimate(),
+                peak_heap_bytes: peak,
+                peak_heap_bytes_per_particle: peak as Real / solver.n_fluid().max(1) as Real,
+            }
+        },
         final_indicators: solver.indicators().into(),
         reference: reference.as_ref().map(|r| r.name().to_string()),
         max_u_p2_error: max_err,

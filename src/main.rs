@@ -293,6 +293,12 @@ fn explorer_main(cli: &Cli) -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     };
+    if let Some(available) = ptt_sph::case::available_memory()
+        && let Err(e) = case.check_memory(available)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::from(EXIT_INVALID);
+    }
     match ptt_sph::ui::run(case, cli.exit_after) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e @ ptt_sph::ui::ExplorerError::NoDisplay) => {
@@ -379,6 +385,12 @@ fn headless_main(cli: &Cli) -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     };
+    if let Some(available) = ptt_sph::case::available_memory()
+        && let Err(e) = case.check_memory(available)
+    {
+        eprintln!("error: {e}");
+        return ExitCode::from(EXIT_INVALID);
+    }
     if let Some((path, c)) = &checkpoint
         && let Err(e) = c.check_case(path, &case)
     {

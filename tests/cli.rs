@@ -382,3 +382,38 @@ fn vtk_files_read_back_with_vtk_match_the_state() {
         assert_eq!(read["coordinates"][i][1].as_f64().unwrap(), solver.state.x[i].y, "y of {i}");
     }
 }
+
+/// A case beyond the machine's memory is refused before anything is allocated or written, with
+/// the estimate; `PTT_SPH_MEMORY` stands in for the machine's available memory.
+#[test]
+fn a_case_beyond_the_available_memory_is_refused_with_its_estimate() {
+    let run = |memory: &str, sets: &[&str], out: &Path| {
+        let mut cmd = bin();
+        cmd.env("PTT_SPH_MEMORY", memory).args(["--headless", "cases/poiseuille_ptt.toml", "--no-frames"]);
+        cmd.args(["--end-time", "0.001", "--out"]).arg(out);
+        sets.iter().for_each(|s| {
+            cmd.args(["--set", s]);
+        });
+        cmd.output().unwrap()
+    };
+    // 500 particles by area (490 placed): an estimated 1.25 MB.
+    let out = scratch("memory_fits");
+    assert!(run("2M", &[], &out).status.success());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let per_particle = summary["memory"]["peak_heap_bytes_per_particle"].as_f64().unwrap();
+    assert!(per_particle > 100.0 && per_particle < 2500.0, "measured {per_particle} bytes per particle");
+    // Half the spacing, four times the particles: 5.0 MB.
+    let out = scratch("memory_refused");
+    let o = run("2M", &["discretisation.spacing=0.01"], &out);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let msg = stderr(&o);
+    assert!(
+        msg.contains("discretisation.spacing")
+            && msg.contains("about 5.0 MB")
+            && msg.contains("2.0 MB")
+            && msg.contains("PTT_SPH_MEMORY"),
+        "{msg}"
+    );
+    assert!(!out.exists(), "wrote {}", out.display());
+}

@@ -239,7 +239,12 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
             publish_now = true;
             // A case to start afresh with, once validated (Restart's case already is).
             let mut start: Option<Case> = None;
-            let mut validated = |c: Case, events: &mut Vec<Event>| match c.validate() {
+            let fits = |c: &Case| match crate::case::available_memory() {
+                Some(available) => c.check_memory(available),
+                None => Ok(()),
+            };
+            let mut validated = |c: Case, events: &mut Vec<Event>| match c.validate().and_then(|()| fits(&c))
+            {
                 Ok(()) => start = Some(c),
                 Err(e) => events.push(Event::Refused(e.to_string())),
             };
