@@ -9,7 +9,7 @@ use crate::vtk::VtkWriter;
 use anyhow::Context;
 use serde::Serialize;
 use std::fs::{self, File};
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -110,9 +110,14 @@ impl From<Indicators> for IndicatorsOut {
     }
 }
 
-/// A CSV file written row by row and flushed after each row, so a killed run leaves whole rows.
+/// A CSV file written row by row, each row whole on disk before the next: a killed run leaves
+/// whole rows, and a row that cannot be written (disk full, a file-size limit) is taken back, so
+/// the file keeps every row before it and no part of it.
 pub struct CsvWriter {
-    out: BufWriter<File>,
+    file: File,
+    path: PathBuf,
+    /// Bytes of whole rows written.
+    len: u64,
     columns: usize,
 }
 
@@ -121,33 +126,45 @@ impl CsvWriter {
     pub fn resume(path: &Path, text: &str) -> anyhow::Result<Self> {
         let columns = text.lines().next().map_or(0, |h| h.split(',').count());
         let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-        let mut w = Self { out: BufWriter::new(file), columns };
-        w.out.write_all(text.as_bytes())?;
-        w.out.flush()?;
+        let mut w = Self { file, path: path.to_path_buf(), len: 0, columns };
+        w.append(text)?;
         Ok(w)
     }
 
     pub fn create(path: &Path, header: &[&str]) -> anyhow::Result<Self> {
-        let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-        let mut w = Self { out: BufWriter::new(file), columns: header.len() };
-        writeln!(w.out, "{}", header.join(","))?;
-        w.out.flush()?;
+        let mut w = Self::resume(path, "")?;
+        w.columns = header.len();
+        w.append(&format!("{}\n", header.join(",")))?;
         Ok(w)
     }
 
     pub fn row(&mut self, values: &[Real]) -> anyhow::Result<()> {
         debug_assert_eq!(values.len(), self.columns);
         let line: Vec<String> = values.iter().map(|v| format!("{v:.9e}")).collect();
-        writeln!(self.out, "{}", line.join(","))?;
-        self.out.flush()?;
-        Ok(())
+        self.append(&(line.join(",") + "\n"))
+    }
+
+    fn append(&mut self, text: &str) -> anyhow::Result<()> {
+        match self.file.write_all(text.as_bytes()) {
+            Ok(()) => {
+                self.len += text.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.file.set_len(self.len); // take back the part of the row that got out
+                Err(anyhow::Error::new(e).context(format!("cannot write {}", self.path.display())))
+            }
+        }
     }
 }
 
 /// Writes `contents` to `path` through a temporary file and a rename, so readers never see half a file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
     let tmp = path.with_extension("tmp");
-    fs::write(&tmp, contents).with_context(|| format!("cannot write {}", tmp.display()))?;
+    if let Err(e) = fs::write(&tmp, contents) {
+        let _ = fs::remove_file(&tmp);
+        return Err(anyhow::Error::new(e).context(format!("cannot write {}", path.display())));
+    }
     fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
 }
 
@@ -182,7 +199,8 @@ pub fn prepare_output(out: &Path, case_name: &str, overwrite: bool) -> anyhow::R
     Ok(())
 }
 
-/// Error of a run: bad output folder / I/O (exit 2 before the run, 1 during), or divergence (exit 3).
+/// Error of a run: a bad output folder (exit 2, before the run), divergence (exit 3), or a file
+/// that could not be written during the run (exit 4; what was written before is intact).
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error("{0:#}")]

@@ -19,6 +19,8 @@ macro_rules! say {
 /// Exit codes fixed by the interface.
 const EXIT_INVALID: u8 = 2;
 const EXIT_DIVERGED: u8 = 3;
+/// A result file could not be written during the run (disk full, folder removed, size limit).
+const EXIT_OUTPUT: u8 = 4;
 
 #[derive(Parser, Debug)]
 #[command(name = "ptt-sph", version, about = "Viscoelastic PTT fluids with SPH: explorer and headless runs")]
@@ -140,7 +142,7 @@ fn sweep_exit(e: ptt_sph::figures::SweepError) -> ExitCode {
             ExitCode::from(EXIT_INVALID)
         }
         ptt_sph::figures::SweepError::Diverged(_) => ExitCode::from(EXIT_DIVERGED),
-        ptt_sph::figures::SweepError::Output(_) => ExitCode::FAILURE,
+        ptt_sph::figures::SweepError::Output(_) => ExitCode::from(EXIT_OUTPUT),
     }
 }
 
@@ -461,8 +463,11 @@ fn headless_main(cli: &Cli) -> ExitCode {
             ExitCode::from(EXIT_INVALID)
         }
         Err(RunError::Io(e)) => {
-            eprintln!("error: {:#}", e.context(format!("writing results to {}", out.display())));
-            ExitCode::FAILURE
+            eprintln!(
+                "error: {e:#}\nthe run stopped; what was written before is intact in {}",
+                out.display()
+            );
+            ExitCode::from(EXIT_OUTPUT)
         }
     }
 }

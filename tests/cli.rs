@@ -417,3 +417,34 @@ fn a_case_beyond_the_available_memory_is_refused_with_its_estimate() {
     );
     assert!(!out.exists(), "wrote {}", out.display());
 }
+
+/// A file that cannot be written mid-run (here: a file-size limit of 8 kB, `ulimit -f` in the
+/// child with SIGXFSZ ignored, as a full disk behaves) stops the run with exit 4 and a message
+/// naming the file; what was written before is intact: whole CSV rows, no partial frame.
+#[test]
+fn an_output_failure_mid_run_exits_4_and_keeps_what_was_written() {
+    let limited = |out: &Path, extra: &str| {
+        let script = format!(
+            "trap '' XFSZ; ulimit -f 8; exec '{}' --headless cases/drop_ptt.toml --set discretisation.spacing=8e-4 --end-time 0.1 --out '{}' {extra}",
+            env!("CARGO_BIN_EXE_ptt-sph"),
+            out.display()
+        );
+        Command::new("bash").args(["-c", &script]).output().expect("bash runs")
+    };
+    let out = scratch("output_failure_csv");
+    let o = limited(&out, "--no-frames");
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(stderr(&o).contains("probes.csv") && stderr(&o).contains("intact"), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("probes.csv")).unwrap();
+    let columns = csv.lines().next().unwrap().split(',').count();
+    assert!(csv.ends_with('\n') && csv.lines().count() > 10, "{} rows", csv.lines().count());
+    assert!(csv.lines().all(|l| l.split(',').count() == columns), "a partial row");
+
+    let out = scratch("output_failure_frame");
+    let o = limited(&out, "");
+    assert_eq!(o.status.code(), Some(4), "{}", stderr(&o));
+    assert!(stderr(&o).contains("frame_000000.png"), "{}", stderr(&o));
+    let left: Vec<_> =
+        std::fs::read_dir(out.join("frames")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(left.is_empty(), "a partial frame was left: {left:?}");
+}

@@ -502,10 +502,14 @@ pub fn write_animation(frames: &[PathBuf], path: &Path) -> anyhow::Result<()> {
 
 /// Saves a PNG through a temporary file and a rename, so no half-written frame is ever seen.
 pub fn save_png_atomic(img: &RgbaImage, path: &Path) -> anyhow::Result<()> {
+    use anyhow::Context;
     let tmp = path.with_extension("png.tmp");
-    img.save_with_format(&tmp, image::ImageFormat::Png)?;
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+    if let Err(e) = img.save_with_format(&tmp, image::ImageFormat::Png) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(anyhow::Error::new(e).context(format!("cannot write {}", path.display())));
+    }
+    std::fs::rename(&tmp, path)
+        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
 }
 
 #[cfg(test)]
