@@ -134,12 +134,19 @@ fn the_solver_thread_refuses_an_invalid_parameter_and_keeps_running() {
     let mut bad = worker::ModelChange::of(&case);
     bad.beta = 0.0;
     command_tx.send(Command::SetModel(bad)).unwrap();
-    let mut good = worker::ModelChange::of(&case);
-    good.epsilon = 0.3;
-    command_tx.send(Command::SetModel(good)).unwrap();
+    let mut good = Some(worker::ModelChange::of(&case));
+    if let Some(g) = good.as_mut() {
+        g.epsilon = 0.3;
+    }
     let (mut refused, mut applied, mut last_case, mut advanced) = (None, false, None, false);
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
     while std::time::Instant::now() < deadline && !(refused.is_some() && applied && advanced) {
+        // The valid change once the invalid one is answered (sent at once, it would supersede it).
+        if refused.is_some()
+            && let Some(g) = good.take()
+        {
+            command_tx.send(Command::SetModel(g)).unwrap();
+        }
         if let Ok(f) = frame_rx.recv_timeout(std::time::Duration::from_millis(200)) {
             for e in &f.events {
                 match e {

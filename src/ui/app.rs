@@ -11,7 +11,10 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender};
 
 /// Cap of each plotted series, so the plots stay cheap to draw.
-const MAX_SAMPLES: usize = 5000;
+pub const MAX_SAMPLES: usize = 5000;
+/// Earlier runs the plots keep (the oldest goes first): memory stays bounded however long a
+/// person explores.
+pub const MAX_RUNS: usize = 20;
 
 /// The plotted history of one run, labelled by its parameters.
 #[derive(Clone, Debug, Default)]
@@ -170,6 +173,15 @@ impl Explorer {
                         if !self.current.samples.is_empty() {
                             let done = std::mem::take(&mut self.current);
                             self.previous.push(done);
+                            if self.previous.len() > MAX_RUNS {
+                                self.previous.remove(0);
+                                self.message = Some((
+                                    format!(
+                                        "the plots keep the {MAX_RUNS} latest runs: the oldest was dropped"
+                                    ),
+                                    false,
+                                ));
+                            }
                         }
                         self.current = Series { label: label_of(&frame.case), ..Series::default() };
                         self.fit = None;

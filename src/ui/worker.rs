@@ -235,21 +235,23 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
             }
         };
         let mut single_step = false;
-        for cmd in first.into_iter().chain(std::iter::from_fn(|| commands.try_recv().ok())) {
+        let batch: Vec<Command> =
+            first.into_iter().chain(std::iter::from_fn(|| commands.try_recv().ok())).collect();
+        // A run to start once the batch is read: however many restarts and loads a batch holds
+        // (a hand faster than the solver), one run is built.
+        let mut fresh: Option<Case> = None;
+        for cmd in superseded_dropped(batch) {
             publish_now = true;
-            // A case to start afresh with, once validated (Restart's case already is).
-            let mut start: Option<Case> = None;
-            let fits = |c: &Case| match crate::case::available_memory() {
-                Some(available) => c.check_memory(available),
-                None => Ok(()),
-            };
-            let mut validated = |c: Case, events: &mut Vec<Event>| match c.validate().and_then(|()| fits(&c))
-            {
-                Ok(()) => start = Some(c),
-                Err(e) => events.push(Event::Refused(e.to_string())),
-            };
+            // The case a command works on: the one about to start, else the running one.
+            let current = fresh.as_ref().unwrap_or(&run.case).clone();
+            let mut start =
+                |c: Case, events: &mut Vec<Event>| match c.validate().and_then(|()| fits_memory(&c)) {
+                    Ok(()) => fresh = Some(c),
+                    Err(e) => events.push(Event::Refused(e.to_string())),
+                };
             match cmd {
-                Command::SetModel(change) => match change.apply_to(&run.case) {
+                Command::SetModel(change) => match change.apply_to(&current) {
+                    Ok(case) if fresh.is_some() => fresh = Some(case),
                     Ok(case) => {
                         run.solver.params = scenario::params(&case);
                         run.reference = Reference::for_case(&case);
@@ -261,18 +263,19 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                 Command::Pause => paused = true,
                 Command::Resume => paused = false,
                 Command::Step => single_step = true,
-                Command::Restart => validated(run.case.clone(), &mut events),
-                Command::LoadCase(case) => validated(*case, &mut events),
+                Command::Restart => start(current, &mut events),
+                Command::LoadCase(case) => start(*case, &mut events),
                 Command::SetSpacing(r0) => {
-                    let mut c = run.case.clone();
+                    let mut c = current;
                     c.discretisation.spacing = r0;
-                    validated(c, &mut events);
+                    start(c, &mut events);
                 }
                 Command::SetStepsPerFrame(n) => steps_per_frame = n.max(1),
                 Command::SetEndTime(t) => {
-                    let mut c = run.case.clone();
+                    let mut c = current;
                     c.time.end = t;
                     match c.validate() {
+                        Ok(()) if fresh.is_some() => fresh = Some(c),
                         Ok(()) => run.case = c,
                         Err(e) => events.push(Event::Refused(e.to_string())),
                     }
@@ -288,6 +291,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                 Command::LoadState(path) => match Run::resumed(&path) {
                     Ok(r) => {
                         run = r;
+                        fresh = None;
                         diverged = false;
                         pending.clear();
                         events.push(Event::Started);
@@ -296,12 +300,12 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                     Err(e) => events.push(Event::Refused(e.to_string())),
                 },
             }
-            if let Some(case) = start {
-                run = Run::new(case);
-                diverged = false;
-                pending.clear();
-                events.push(Event::Started);
-            }
+        }
+        if let Some(case) = fresh {
+            run = Run::new(case);
+            diverged = false;
+            pending.clear();
+            events.push(Event::Started);
         }
         let steps = if diverged {
             0
@@ -359,6 +363,34 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
             Err(TrySendError::Disconnected(_)) => return,
         }
     }
+}
+
+/// Refuses a case whose run would not fit in the memory available.
+fn fits_memory(case: &Case) -> Result<(), crate::case::CaseError> {
+    match crate::case::available_memory() {
+        Some(available) => case.check_memory(available),
+        None => Ok(()),
+    }
+}
+
+/// The commands of one batch without those a later one makes moot: a parameter change or end
+/// time directly followed by another of its kind (a dragged slider sends one per UI frame; a
+/// solver behind the UI applies only the latest instead of working through the queue).
+fn superseded_dropped(batch: Vec<Command>) -> Vec<Command> {
+    let same_kind = |a: &Command, b: &Command| {
+        matches!(
+            (a, b),
+            (Command::SetModel(_), Command::SetModel(_)) | (Command::SetEndTime(_), Command::SetEndTime(_))
+        )
+    };
+    let mut kept: Vec<Command> = Vec::with_capacity(batch.len());
+    for c in batch {
+        if kept.last().is_some_and(|last| same_kind(last, &c)) {
+            kept.pop();
+        }
+        kept.push(c);
+    }
+    kept
 }
 
 fn status(run: &Run, paused: bool, diverged: bool, rate: Real) -> Status {
