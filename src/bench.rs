@@ -347,9 +347,15 @@ pub struct SoakReport {
     pub max_v: Real,
 }
 
-/// Runs the seed PTT channel for `steps`, calling `report` every `every` steps.
-pub fn soak(steps: u64, every: u64, mut report: impl FnMut(&SoakReport)) -> anyhow::Result<()> {
-    let case = Case::builtin("poiseuille_ptt", &["time.end=1e9".into()])?;
+/// Runs the seed PTT channel (with `overrides`) for `steps`, calling `report` every `every` steps.
+pub fn soak(
+    overrides: &[String],
+    steps: u64,
+    every: u64,
+    mut report: impl FnMut(&SoakReport),
+) -> anyhow::Result<()> {
+    let sets = [overrides, &["time.end=1e9".to_string()]].concat();
+    let case = Case::builtin("poiseuille_ptt", &sets)?;
     let mut solver = scenario::build(&case);
     let height = match case.geometry() {
         crate::case::Geometry::Channel(c) => c.height,

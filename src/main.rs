@@ -132,6 +132,9 @@ enum Command {
         /// Steps between reports.
         #[arg(long, default_value_t = 100_000)]
         every: u64,
+        /// Override a value of the seed channel, e.g. --set fluid.background_pressure=0 (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
 }
 
@@ -190,8 +193,8 @@ fn sweep_main(
     }
 }
 
-fn soak_main(steps: u64, every: u64) -> ExitCode {
-    let result = ptt_sph::bench::soak(steps, every, |r| {
+fn soak_main(steps: u64, every: u64, sets: &[String]) -> ExitCode {
+    let result = ptt_sph::bench::soak(sets, steps, every, |r| {
         say!(
             "step={} t={:.3} mass_change={:.3e} mean_density_drift={:.3e} tau_xy_antisymmetry={:.3e} u_asymmetry={:.3e} max_v={:.3e}",
             r.step,
@@ -265,7 +268,7 @@ fn main() -> ExitCode {
 fn batch_main(cli: &Cli) -> ExitCode {
     match &cli.command {
         Some(Command::Bench { only, repeats }) => return bench_main(only.as_deref(), *repeats),
-        Some(Command::Soak { steps, every }) => return soak_main(*steps, *every),
+        Some(Command::Soak { steps, every, set }) => return soak_main(*steps, *every, set),
         Some(Command::Figures { out, quick, only }) => return figures_main(out, *quick, only.as_deref()),
         Some(Command::Cases) => {
             for c in ptt_sph::builtin::CASES {

@@ -4,24 +4,13 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ptt-sph"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
+mod support;
+use support::{bin, scratch, stderr};
 
 fn headless(case: &str, out: &Path, extra: &[&str]) -> Output {
     let mut cmd = bin();
     cmd.args(["--headless", case, "--no-frames", "--out"]).arg(out).args(extra);
     cmd.output().expect("binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 #[test]

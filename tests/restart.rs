@@ -2,22 +2,11 @@
 //! for byte, as one that never stopped; a checkpoint that is not this case's, of another format
 //! version, truncated or damaged is refused with a message that names the reason.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Output;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_ptt-sph"))
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod support;
+use support::{bin, scratch, stderr};
 
 /// The round drop through impact (t ≈ 0.026 s) with VTK output, at a coarse resolution.
 const CASE: &str = "cases/drop_axisymmetric.toml";

@@ -1,14 +1,16 @@
 //! The explorer driven by label with egui_kittest, from a fixed frame (no live solver thread).
 
+use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable as _};
 use ptt_sph::case::Case;
 use ptt_sph::headless::simulate;
 use ptt_sph::render::{FrameSettings, Snapshot, render};
-use ptt_sph::ui::app::Explorer;
+use ptt_sph::ui::app::{Explorer, MAX_RUNS, MAX_SAMPLES};
 use ptt_sph::ui::worker::{self, Command, Event, Frame, Status};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::mpsc::{self, Receiver};
+use std::time::{Duration, Instant};
 
 /// The coarse PTT drop 1 900 steps in (just after impact), with its probe history.
 fn fixed_frame() -> (Case, Frame) {
@@ -60,7 +62,7 @@ fn each_slider_reaches_the_solver() {
     let mut h = harness(app);
     h.run();
     for (label, value) in [("ε", 0.5), ("We", 2.0), ("β", 0.3), ("Re", 10.0)] {
-        h.get_by_role_and_label(egui::accesskit::Role::Slider, label).set_value_accesskit(value);
+        h.get_by_role_and_label(Role::Slider, label).set_value_accesskit(value);
         h.run();
         let sent: Vec<Command> = commands.try_iter().collect();
         let Some(Command::SetModel(m)) = sent.last() else {
@@ -196,7 +198,7 @@ fn the_controls_and_legends_use_the_display_names() {
     let mut h = harness(app);
     h.run();
     for (combo, shown) in [("model", "linear PTT"), ("form", "principal"), ("pairs", "excess")] {
-        let node = h.get_by_role_and_label(egui::accesskit::Role::ComboBox, combo);
+        let node = h.get_by_role_and_label(Role::ComboBox, combo);
         assert_eq!(node.value().as_deref(), Some(shown), "{combo}");
     }
     assert!(h.query_all_by_label_contains("linear PTT ε=0.01").next().is_some(), "legend");
@@ -271,6 +273,13 @@ fn until(h: &mut Harness<'static, Explorer>, what: &str, done: impl Fn(&Explorer
     h.run();
 }
 
+/// Points the explorer's exports at an empty scratch folder.
+fn scratch_out(h: &mut Harness<'static, Explorer>, name: &str) {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    h.state_mut().set_out_dir(dir);
+}
+
 fn close(h: Harness<'static, Explorer>, thread: std::thread::JoinHandle<()>) {
     drop(h); // hangs up the channels, which ends the solver thread
     thread.join().unwrap();
@@ -279,9 +288,7 @@ fn close(h: Harness<'static, Explorer>, thread: std::thread::JoinHandle<()>) {
 #[test]
 fn after_a_restart_at_a_higher_epsilon_every_run_stays_inside_the_plots() {
     let (mut h, thread) = live(&["discretisation.spacing=8e-4", "time.end=0.034"]);
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("explorer_record");
-    let _ = std::fs::remove_dir_all(&dir);
-    h.state_mut().set_out_dir(dir.clone());
+    scratch_out(&mut h, "explorer_record");
     h.get_by_label("Record").click();
     until(&mut h, "the first run to end", |a| a.status().finished);
     h.get_by_label("Stop recording").click();
@@ -289,7 +296,7 @@ fn after_a_restart_at_a_higher_epsilon_every_run_stays_inside_the_plots() {
     // The recording of the first run: an animated PNG of the frames shown.
     let message = format!("{:?}", h.state().message);
     assert!(message.contains("recording_000.png") && message.contains("frames"), "{message}");
-    h.get_by_role_and_label(egui::accesskit::Role::Slider, "ε").set_value_accesskit(0.75);
+    h.get_by_role_and_label(Role::Slider, "ε").set_value_accesskit(0.75);
     h.run();
     h.get_by_label("Restart").click();
     until(&mut h, "the second run", |a| !a.previous.is_empty() && a.status().finished);
@@ -327,7 +334,7 @@ fn the_caption_shows_a_new_epsilon_at_once_while_paused() {
     let (mut h, thread) = live(&["discretisation.spacing=8e-4"]);
     h.get_by_label("Pause").click();
     until(&mut h, "a first frame", |a| a.caption().is_some());
-    h.get_by_role_and_label(egui::accesskit::Role::Slider, "ε").set_value_accesskit(0.4);
+    h.get_by_role_and_label(Role::Slider, "ε").set_value_accesskit(0.4);
     until(&mut h, "the caption with ε = 0.4", |a| a.caption().is_some_and(|c| c.contains("ε = 0.4")));
     assert!(h.state().status().paused);
     close(h, thread);
@@ -339,7 +346,7 @@ fn a_finished_run_goes_on_when_its_end_time_is_raised() {
     until(&mut h, "the run to end", |a| a.status().finished);
     let stopped_at = h.state().status().time;
     assert!(stopped_at < 0.0021, "{stopped_at}");
-    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, "end time").set_value_accesskit(0.004);
+    h.get_by_role_and_label(Role::SpinButton, "end time").set_value_accesskit(0.004);
     until(&mut h, "the run to reach the new end", |a| a.status().finished && a.status().time > 0.0039);
     assert!(h.state().current.samples.iter().any(|s| s.t > 0.003), "the plots go on with the run");
     close(h, thread);
@@ -348,9 +355,7 @@ fn a_finished_run_goes_on_when_its_end_time_is_raised() {
 #[test]
 fn a_saved_state_loads_back_where_it_was() {
     let (mut h, thread) = live(&["discretisation.spacing=8e-4", "time.end=0.003"]);
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("explorer_state");
-    let _ = std::fs::remove_dir_all(&dir);
-    h.state_mut().set_out_dir(dir.clone());
+    scratch_out(&mut h, "explorer_state");
     until(&mut h, "the run to end", |a| a.status().finished);
     let saved = h.state().status().clone();
     h.get_by_label("Save state").click();
@@ -360,5 +365,201 @@ fn a_saved_state_loads_back_where_it_was() {
     h.get_by_label("Load state").click();
     until(&mut h, "the state loaded", |a| format!("{:?}", a.message).contains("continuing from"));
     assert_eq!((h.state().status().step, h.state().status().time), (saved.step, saved.time));
+    close(h, thread);
+}
+
+// The explorer under an exploring hand: a seeded random walk of actions on a live solver thread —
+// sliders to random and extreme values, model and form changes, case and symmetry switches,
+// resolution changes, pause / step / restart, end times, clear — and after each: no panic, an
+// invalid value refused with a visible message while the run goes on, a diverged run shown with
+// its diagnosis and recovered by Restart, and bounded memory (the plots keep at most `MAX_RUNS`
+// runs of at most `MAX_SAMPLES` samples). `cargo test` runs it for a few seconds with a fixed
+// seed; `PTT_SPH_STRESS_SECONDS=600 PTT_SPH_STRESS_SEED=7` runs a longer soak.
+
+/// xorshift64*: a seeded, dependency-free sequence for the walk.
+struct Walk(u64);
+
+impl Walk {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    /// The low end, the high end, or a point between (log-uniform where the slider is).
+    fn value(&mut self, lo: f64, hi: f64, log: bool) -> f64 {
+        let u = (self.next() >> 11) as f64 / (1u64 << 53) as f64;
+        match self.below(4) {
+            0 => lo,
+            1 => hi,
+            _ if log => (lo.ln() + u * (hi.ln() - lo.ln())).exp(),
+            _ => lo + u * (hi - lo),
+        }
+    }
+}
+
+fn env_or<T: std::str::FromStr>(key: &str, default: T) -> T {
+    std::env::var(key).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
+}
+
+const BUTTONS: [&str; 11] = [
+    "Step",
+    "Restart",
+    "Drop (PTT)",
+    "Drop (Newtonian)",
+    "Channel",
+    "Drop (round)",
+    "Pipe",
+    "Apply resolution (restarts)",
+    "Clear earlier runs",
+    "Reset view",
+    "Planar",
+];
+const SLIDERS: [(&str, f64, f64, bool); 6] = [
+    ("ε", 0.0, 1.0, false),
+    ("We", 0.01, 10.0, true),
+    ("β", 0.0, 1.0, false),
+    ("Re", 0.01, 100.0, true),
+    ("coefficient", 0.0, 1.0, false),
+    ("r₀ [m]", 2e-4, 0.05, true),
+];
+const CHOICES: [(&str, &[&str]); 3] = [
+    ("model", &["Newtonian", "Oldroyd-B", "linear PTT", "exponential PTT"]),
+    ("form", &["principal", "seed", "none"]),
+    ("pairs", &["excess", "seed", "all"]),
+];
+
+#[test]
+fn a_random_walk_of_actions_leaves_the_explorer_working() {
+    let seconds: f64 = env_or("PTT_SPH_STRESS_SECONDS", 6.0);
+    let mut walk = Walk(env_or("PTT_SPH_STRESS_SEED", 0x5eed_u64) | 1);
+    let (mut h, thread) = live(&["discretisation.spacing=8e-4"]);
+    h.run();
+
+    let started = Instant::now();
+    let (mut actions, mut refusals, mut divergences, mut restarts) = (0, 0, 0, 0);
+    let mut log: Vec<String> = Vec::new();
+    while started.elapsed().as_secs_f64() < seconds {
+        let action = match walk.below(6) {
+            0 | 1 => {
+                let (label, lo, hi, log_scale) = SLIDERS[walk.below(SLIDERS.len())];
+                let v = walk.value(lo, hi, log_scale);
+                if let Some(s) = h.query_by_role_and_label(Role::Slider, label) {
+                    s.set_value_accesskit(v);
+                }
+                format!("{label} = {v:.4}")
+            }
+            2 => {
+                let label = BUTTONS[walk.below(BUTTONS.len())];
+                if let Some(b) = h.query_by_label(label) {
+                    b.click();
+                }
+                label.to_string()
+            }
+            3 => {
+                let (combo, options) = CHOICES[walk.below(CHOICES.len())];
+                let option = options[walk.below(options.len())];
+                if let Some(c) = h.query_by_role_and_label(Role::ComboBox, combo) {
+                    c.click();
+                    h.run_steps(2);
+                    if let Some(o) = h.query_all_by_label(option).last() {
+                        o.click();
+                    }
+                }
+                format!("{combo}: {option}")
+            }
+            4 => {
+                let label = if h.query_by_label("Pause").is_some() { "Pause" } else { "Resume" };
+                h.get_by_label(label).click();
+                label.to_string()
+            }
+            _ => {
+                let end = walk.value(1e-4, 0.2, true);
+                if let Some(s) = h.query_by_role_and_label(Role::SpinButton, "end time") {
+                    s.set_value_accesskit(end);
+                }
+                format!("end time = {end:.4}")
+            }
+        };
+        actions += 1;
+        log.push(action.clone());
+        for _ in 0..2 {
+            h.step();
+        }
+        let app = h.state();
+        let message = format!("{:?}", app.message);
+        refusals += usize::from(message.contains("refused"));
+        // Bounded memory, whatever was done.
+        assert!(app.previous.len() <= MAX_RUNS, "{} runs kept", app.previous.len());
+        for run in app.previous.iter().chain([&app.current]) {
+            assert!(run.samples.len() <= MAX_SAMPLES + 1000, "{} samples in one run", run.samples.len());
+        }
+        // A diverged run says why, and Restart (with sane parameters) recovers it.
+        if app.status().diverged {
+            divergences += 1;
+            assert!(message.contains("step") && message.contains("t ="), "no diagnosis shown: {message}");
+            h.get_by_role_and_label(Role::Slider, "β").set_value_accesskit(0.5);
+            h.get_by_role_and_label(Role::Slider, "coefficient").set_value_accesskit(0.6);
+            h.get_by_role_and_label(Role::SpinButton, "end time").set_value_accesskit(0.01);
+            h.get_by_label("Drop (PTT)").click();
+            let deadline = Instant::now() + Duration::from_secs(30);
+            while h.state().status().diverged {
+                assert!(
+                    Instant::now() < deadline,
+                    "no recovery after: {:?}",
+                    &log[log.len().saturating_sub(10)..]
+                );
+                h.step();
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            restarts += 1;
+        }
+    }
+    let walked = started.elapsed().as_secs_f64();
+    assert!(refusals > 0, "the walk never met an invalid value (β = 0 with a polymer model)");
+    // Still alive at the end: the solver thread answers with frames.
+    let step0 = h.state().status().step;
+    if h.query_by_label("Resume").is_some() {
+        h.get_by_label("Resume").click();
+    }
+    h.get_by_label("Drop (PTT)").click();
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while h.state().status().step == step0 || h.state().status().step == 0 {
+        let a = h.state();
+        assert!(
+            Instant::now() < deadline,
+            "the solver stopped answering (thread ended: {}): {:?} {:?}; last actions {:?}",
+            thread.is_finished(),
+            a.status(),
+            a.message,
+            &log[log.len().saturating_sub(8)..]
+        );
+        h.step();
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    eprintln!(
+        "{actions} actions in {walked:.1} s (then {:.1} s to a fresh run): {refusals} frames showed a refusal, {divergences} divergences, {restarts} recovered",
+        started.elapsed().as_secs_f64() - walked
+    );
+    close(h, thread);
+}
+
+/// A run that diverges is shown as diverged with its diagnosis (step, time, quantity), and
+/// Restart starts it again from t = 0.
+#[test]
+fn a_diverged_run_shows_its_diagnosis_and_restarts() {
+    // A density guard of 1e-5 trips at the first contact with the plate.
+    let (mut h, thread) = live(&["discretisation.spacing=8e-4", "guard.max_density_deviation=1e-5"]);
+    until(&mut h, "the divergence", |a| a.status().diverged);
+    let diverged_at = h.state().status().time;
+    let message = format!("{:?}", h.state().message);
+    assert!(message.contains("density") && message.contains("step") && message.contains("t ="), "{message}");
+    h.run();
+    assert!(h.query_by_label_contains("DIVERGED").is_some(), "the status bar says so");
+    h.get_by_label("Restart").click();
+    until(&mut h, "the restart", |a| !a.status().diverged && a.status().time < 0.5 * diverged_at);
     close(h, thread);
 }
