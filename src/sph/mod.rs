@@ -14,6 +14,7 @@ pub mod artificial_stress;
 pub mod axisymmetric;
 pub mod constitutive;
 pub mod eos;
+pub mod equations;
 pub mod kernel;
 pub mod neighbours;
 pub mod solver;

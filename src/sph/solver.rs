@@ -14,6 +14,7 @@ use super::artificial_stress::{ArtificialStress, PairFactor, PairWeight};
 use super::axisymmetric::Axisymmetry;
 use super::constitutive::Rheology;
 use super::eos::Eos;
+use super::equations;
 use super::kernel::Quintic;
 use super::neighbours::{NeighbourList, PeriodicX, delta, fill_ranges};
 use super::team::Team;
@@ -983,14 +984,11 @@ fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
             let g = DVec2::new(dx[n] * f[n], dy[n] * f[n]);
             *pair = PairKernel { w: w[n], grad_w: g };
             let v_ji = v[j] - v[i];
-            let dv = v_ji * volume[j];
-            k += DMat2::from_cols(dv * g.x, dv * g.y);
+            k += equations::velocity_gradient(v_ji, volume[j], g);
             let m_j = if AXISYMMETRIC { mu[j] } else { mass };
-            d_rho -= m_j * v_ji.dot(g);
-            // Receding pairs get Π_ij = 0 through min(·, 0), not a branch that would mispredict
-            // every other pair.
+            d_rho += equations::continuity(m_j, v_ji, g);
             if VISCOUS {
-                let pi = q[n] * (-v_ji).dot(DVec2::new(dx[n], dy[n])).min(0.0);
+                let pi = equations::artificial_viscosity(q[n], v_ji, DVec2::new(dx[n], dy[n]));
                 viscous += g * if AXISYMMETRIC { pi * m_j } else { pi };
             }
             if j < nf {
@@ -1021,7 +1019,7 @@ fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mu
             if source < layout.n_fluid {
                 // The area m/ρ (axisymmetric: μ/ρ) at the advanced ρ.
                 let m_j = if layout.axis.is_some() { mu[j] } else { mass };
-                let vw = m_j / state.rho[source] * kern[base + k].w;
+                let vw = equations::shepard_weight(m_j, state.rho[source], kern[base + k].w);
                 den += vw;
                 p += vw * eos.pressure(state.rho[source]);
                 tau += layout.reflected(ghost, state.tau[source], Axisymmetry::reflect_tensor) * vw;
