@@ -19,10 +19,10 @@ pub fn continuity(m_j: Real, v_ji: DVec2, grad_w: DVec2) -> Real {
     -(m_j * v_ji.dot(grad_w))
 }
 
-/// Monaghan's (1992) artificial viscosity (not in the seed): Π_ij = −αch (v_ij · x_ij) /
-/// ((r² + 0.01h²) ρ̄_ij) for approaching pairs, 0 for receding ones. `q` = 2αch / ((r² + 0.01h²)
-/// (ρ_i + ρ_j)); receding pairs get 0 through min(·, 0), not a branch that would mispredict every
-/// other pair.
+/// Monaghan's (1992) artificial viscosity (not in the seed), as −Π_ij: Π_ij = −αch (v_ij · x_ij) /
+/// ((r² + 0.01h²) ρ̄_ij) for approaching pairs, 0 for receding ones, with `q` = 2αch /
+/// ((r² + 0.01h²)(ρ_i + ρ_j)); receding pairs get 0 through min(·, 0), not a branch that would
+/// mispredict every other pair.
 #[inline(always)]
 pub fn artificial_viscosity(q: Real, v_ji: DVec2, x_ij: DVec2) -> Real {
     q * (-v_ji).dot(x_ij).min(0.0)
@@ -47,9 +47,9 @@ mod tests {
         let k = velocity_gradient(-a * x_ij, 1.0, grad_w);
         assert!((k.col(0).x - a * x_ij.x * 2.0 * x_ij.x).abs() < 1e-15);
         assert!(continuity(1.0, -a * x_ij, grad_w) < 0.0, "an expanding pair lowers ρ");
-        // Approaching pairs are damped, receding ones not.
-        assert!(artificial_viscosity(1.0, -x_ij, x_ij) < 0.0);
-        assert_eq!(artificial_viscosity(1.0, x_ij, x_ij), 0.0);
+        // Approaching pairs (v_ij · x_ij < 0, i.e. v_ji ∥ x_ij) are damped, receding ones not.
+        assert!(artificial_viscosity(1.0, x_ij, x_ij) < 0.0);
+        assert_eq!(artificial_viscosity(1.0, -x_ij, x_ij), 0.0);
         assert_eq!(shepard_weight(2.0, 4.0, 3.0), 1.5);
     }
 }
