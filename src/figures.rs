@@ -95,6 +95,14 @@ impl Table {
         Some(self.rows.iter().map(|r| r.get(k).copied().unwrap_or(Real::NAN)).collect())
     }
 
+    /// The rows whose `column` equals `value` (to 1e-9).
+    pub fn rows_where(&self, column: &str, value: Real) -> Table {
+        let k = self.header.iter().position(|h| h == column);
+        let rows =
+            self.rows.iter().filter(|r| k.and_then(|k| r.get(k)).is_some_and(|v| (v - value).abs() < 1e-9));
+        Table { header: self.header.clone(), rows: rows.cloned().collect() }
+    }
+
     /// (x, y) pairs of two columns.
     pub fn xy(&self, x: &str, y: &str) -> Vec<(Real, Real)> {
         match (self.column(x), self.column(y)) {
@@ -393,12 +401,9 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
             v
         });
         for &t in times.iter().step_by(2) {
-            let rows: Vec<&Vec<Real>> = prof.rows.iter().filter(|r| (r[0] - t).abs() < 1e-9).collect();
-            series.push(Series::solid(format!("t = {t:.2} s"), rows.iter().map(|r| (r[1], r[2])).collect()));
-            series.push(Series::dashed(
-                format!("t = {t:.2} s, 1-D ref."),
-                rows.iter().map(|r| (r[1], r[6])).collect(),
-            ));
+            let at = prof.rows_where("t", t);
+            series.push(Series::solid(format!("t = {t:.2} s"), at.xy("y", "u")));
+            series.push(Series::dashed(format!("t = {t:.2} s, 1-D ref."), at.xy("y", "u_ref")));
         }
         line_chart(
             &out.join("fig2_ptt_profiles.png"),
