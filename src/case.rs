@@ -598,8 +598,8 @@ impl Case {
         let c = self.artificial_stress.coefficient;
         match self.artificial_stress.form {
             ArtificialStressForm::None => ArtificialStress::None,
-            ArtificialStressForm::Monaghan => ArtificialStress::Monaghan { epsilon: c },
-            ArtificialStressForm::Principal => ArtificialStress::Principal { epsilon: c },
+            ArtificialStressForm::Monaghan => ArtificialStress::Monaghan { coefficient: c },
+            ArtificialStressForm::Principal => ArtificialStress::Principal { coefficient: c },
             ArtificialStressForm::Component => ArtificialStress::Component { b: c },
         }
     }

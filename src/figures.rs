@@ -218,7 +218,7 @@ fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
             let cells: Vec<String> = row.iter().map(|v| format!("{v:.9e}")).collect();
             csv += &format!("{},{}\n", p.value, cells.join(","));
         }
-        series.push(Series::solid(format!("{key} = {}", p.value), t.xy("t", q)));
+        series.push(Curve::solid(format!("{key} = {}", p.value), t.xy("t", q)));
     }
     headless::write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
     line_chart(
@@ -231,7 +231,7 @@ fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
 }
 
 /// One line (or set of marked points) of a chart.
-pub struct Series {
+pub struct Curve {
     pub label: String,
     pub points: Vec<(Real, Real)>,
     pub style: Style,
@@ -246,7 +246,7 @@ pub enum Style {
     Markers,
 }
 
-impl Series {
+impl Curve {
     pub fn solid(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
         Self { label: label.into(), points, style: Style::Solid }
     }
@@ -272,7 +272,7 @@ pub fn line_chart(
     title: &str,
     x_label: &str,
     y_label: &str,
-    series: &[Series],
+    series: &[Curve],
 ) -> anyhow::Result<()> {
     register_font();
     let (w, h) = CHART;
@@ -402,8 +402,8 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
         });
         for &t in times.iter().step_by(2) {
             let at = prof.rows_where("t", t);
-            series.push(Series::solid(format!("t = {t:.2} s"), at.xy("y", "u")));
-            series.push(Series::dashed(format!("t = {t:.2} s, 1-D ref."), at.xy("y", "u_ref")));
+            series.push(Curve::solid(format!("t = {t:.2} s"), at.xy("y", "u")));
+            series.push(Curve::dashed(format!("t = {t:.2} s, 1-D ref."), at.xy("y", "u_ref")));
         }
         line_chart(
             &out.join("fig2_ptt_profiles.png"),
@@ -427,10 +427,7 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
             &format!("Fig 3: Oldroyd-B start-up, max deviation {:.2} % of U", 100.0 * dev),
             "t [s]",
             "u at point 2 [m/s]",
-            &[
-                Series::solid("SPH", t.xy("t", "u_p2")),
-                Series::dashed("Waters & King", t.xy("t", "u_p2_ref")),
-            ],
+            &[Curve::solid("SPH", t.xy("t", "u_p2")), Curve::dashed("Waters & King", t.xy("t", "u_p2_ref"))],
         )
         .map_err(io)?;
     }
@@ -457,9 +454,9 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
             let mut tau = vec![];
             for p in &pts {
                 let t = Table::read(&p.dir.join("probes.csv")).map_err(io)?;
-                u.push(Series::solid(format!("{key} = {}", p.value), t.xy("t", "u_p2")));
-                tau.push(Series::solid(format!("point 1, {key} = {}", p.value), t.xy("t", "tau_xy_p1")));
-                tau.push(Series::dashed(format!("point 2, {key} = {}", p.value), t.xy("t", "tau_xy_p2")));
+                u.push(Curve::solid(format!("{key} = {}", p.value), t.xy("t", "u_p2")));
+                tau.push(Curve::solid(format!("point 1, {key} = {}", p.value), t.xy("t", "tau_xy_p1")));
+                tau.push(Curve::dashed(format!("point 2, {key} = {}", p.value), t.xy("t", "tau_xy_p2")));
             }
             line_chart(
                 &out.join(format!("fig4_{tag}.png")),
@@ -494,7 +491,7 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
         let pts = sweep("drop_ptt", &plan.drop, "model.epsilon", &eps, &runs.join("fig7"), false, &progress)?;
         let mut w = vec![];
         for p in &pts {
-            w.push(Series::solid(
+            w.push(Curve::solid(
                 format!("ε = {}", p.value),
                 Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "body_width"),
             ));
@@ -522,8 +519,8 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
             "t [D/V]",
             "D/D₀",
             &[
-                Series::solid("SPH, axisymmetric", scaled(t.xy("t", "diameter"))),
-                Series::markers("Figueiredo et al. (2016)", BENCHMARK.to_vec()),
+                Curve::solid("SPH, axisymmetric", scaled(t.xy("t", "diameter"))),
+                Curve::markers("Figueiredo et al. (2016)", BENCHMARK.to_vec()),
             ],
         )
         .map_err(io)?;
@@ -552,8 +549,8 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
                 let d = Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "body_width");
                 let d = d.into_iter().map(|(t, w)| (t / time_unit, (w + r0) / d0)).collect();
                 series.push(match symmetry {
-                    "planar" => Series::dashed(format!("planar, ε = {}", p.value), d),
-                    _ => Series::solid(format!("round, ε = {}", p.value), d),
+                    "planar" => Curve::dashed(format!("planar, ε = {}", p.value), d),
+                    _ => Curve::solid(format!("round, ε = {}", p.value), d),
                 });
             }
         }

@@ -29,7 +29,7 @@ pub struct RunOptions {
 /// How a run ended.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 #[serde(tag = "status", rename_all = "kebab-case")]
-pub enum Status {
+pub enum Outcome {
     Completed,
     Diverged {
         diagnosis: String,
@@ -68,7 +68,7 @@ pub struct Summary {
     /// The animated PNG of the frames, when asked for.
     pub animation: Option<PathBuf>,
     #[serde(flatten)]
-    pub status: Status,
+    pub status: Outcome,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -315,11 +315,11 @@ pub fn run_from(
     profile_times.sort_by(Real::total_cmp);
     let mut next_profile = resumed.as_ref().map_or(0, |r| r.next_profile);
 
-    let mut status = Status::Completed;
+    let mut status = Outcome::Completed;
     let mut divergence = None;
     while solver.step < n_steps {
         if let Err(d) = solver.advance() {
-            status = Status::Diverged {
+            status = Outcome::Diverged {
                 diagnosis: d.to_string(),
                 step: d.step,
                 time: d.time,
@@ -388,7 +388,7 @@ pub fn run_from(
             checkpoint.write(&checkpoint_path).map_err(io)?;
         }
         if stop {
-            status = Status::Stopped { checkpoint: checkpoint_path.clone() };
+            status = Outcome::Stopped { checkpoint: checkpoint_path.clone() };
             break;
         }
     }

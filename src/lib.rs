@@ -13,6 +13,7 @@ pub mod headless;
 pub mod render;
 pub mod scenario;
 pub mod sph;
+pub mod team;
 pub mod ui;
 pub mod vtk;
 

@@ -27,7 +27,7 @@ const EXIT_OUTPUT: u8 = 4;
 #[command(args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
-    command: Option<Command>,
+    command: Option<Action>,
     /// Case file (TOML) or the name of a built-in case (`ptt-sph cases` lists them). The explorer
     /// opens the PTT drop when none is given.
     case: Option<String>,
@@ -85,7 +85,7 @@ struct Cli {
 }
 
 #[derive(clap::Subcommand, Debug)]
-enum Command {
+enum Action {
     /// Particle-steps per second of the benchmark cases, with 1 and 2 threads.
     Bench {
         /// Only the cases whose name contains this (ceiling, render, channel-seed, channel-newtonian,
@@ -267,16 +267,16 @@ fn main() -> ExitCode {
 
 fn batch_main(cli: &Cli) -> ExitCode {
     match &cli.command {
-        Some(Command::Bench { only, repeats }) => return bench_main(only.as_deref(), *repeats),
-        Some(Command::Soak { steps, every, set }) => return soak_main(*steps, *every, set),
-        Some(Command::Figures { out, quick, only }) => return figures_main(out, *quick, only.as_deref()),
-        Some(Command::Cases) => {
+        Some(Action::Bench { only, repeats }) => return bench_main(only.as_deref(), *repeats),
+        Some(Action::Soak { steps, every, set }) => return soak_main(*steps, *every, set),
+        Some(Action::Figures { out, quick, only }) => return figures_main(out, *quick, only.as_deref()),
+        Some(Action::Cases) => {
             for c in ptt_sph::builtin::CASES {
                 say!("{:<22} {}", c.name, c.summary());
             }
             return ExitCode::SUCCESS;
         }
-        Some(Command::Sweep { case, vary, out, set, frames }) => {
+        Some(Action::Sweep { case, vary, out, set, frames }) => {
             return sweep_main(case, vary, out.as_deref(), set, *frames);
         }
         None => {}
@@ -433,7 +433,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
     bar.finish_and_clear();
     match result {
         Ok(s) => {
-            if let headless::Status::Stopped { checkpoint } = &s.status {
+            if let headless::Outcome::Stopped { checkpoint } = &s.status {
                 say!(
                     "{}: stopped at t = {:.6} s (step {}); continue with: ptt-sph --headless --restart {}",
                     s.case_name,

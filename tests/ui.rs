@@ -6,7 +6,7 @@ use ptt_sph::case::Case;
 use ptt_sph::headless::simulate;
 use ptt_sph::render::{FrameSettings, Snapshot, render};
 use ptt_sph::ui::app::{Explorer, MAX_RUNS, MAX_SAMPLES};
-use ptt_sph::ui::worker::{self, Command, Event, Frame, Status};
+use ptt_sph::ui::worker::{self, Command, Event, Frame, RunStatus};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::mpsc::{self, Receiver};
@@ -26,12 +26,12 @@ fn fixed_frame() -> (Case, Frame) {
         }
     })
     .expect("stable");
-    let status = Status {
+    let status = RunStatus {
         time: solver.time,
         step: solver.step,
         dt: solver.params.dt,
         particles: solver.n_fluid(),
-        ..Status::default()
+        ..RunStatus::default()
     };
     let frame = Frame {
         snapshot: Arc::new(Snapshot::of(&solver, &case)),

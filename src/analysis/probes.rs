@@ -4,8 +4,8 @@ use super::analytical::{Channel, LineReference, LineState};
 use super::pipe::Pipe;
 use crate::case::{Case, Geometry};
 use crate::sph::neighbours::NeighbourList;
-use crate::sph::team::Team;
 use crate::sph::{Constitutive, Image, Real, Rheology, Solver};
+use crate::team::Team;
 use glam::{DMat2, DVec2};
 
 /// Shepard interpolation of (u, τ) at `point` from the fluid and its images beyond walls and the

@@ -63,13 +63,13 @@ impl PairFactor {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ArtificialStress {
     None,
-    /// Monaghan 2000: R = −ε|p|/ρ² I where p < 0.
+    /// Monaghan 2000: R = −b|p|/ρ² I where p < 0 (b, the coefficient, is Monaghan's ε).
     Monaghan {
-        epsilon: Real,
+        coefficient: Real,
     },
-    /// Gray, Monaghan & Swift 2001: R̄^{ii} = −ε σ̄^{ii}/ρ² for tensile principal stresses σ̄^{ii} > 0.
+    /// Gray, Monaghan & Swift 2001: R̄^{ii} = −b σ̄^{ii}/ρ² for tensile principal stresses σ̄^{ii} > 0.
     Principal {
-        epsilon: Real,
+        coefficient: Real,
     },
     /// Simplified component-wise form: R^{ab} = −b σ^{ab}/ρ² where σ^{ab} > 0, else 0.
     Component {
@@ -82,11 +82,13 @@ impl ArtificialStress {
         !matches!(self, ArtificialStress::None)
     }
 
-    /// ε or b.
+    /// The coefficient b.
     pub fn coefficient(&self) -> Real {
         match *self {
             ArtificialStress::None => 0.0,
-            ArtificialStress::Monaghan { epsilon } | ArtificialStress::Principal { epsilon } => epsilon,
+            ArtificialStress::Monaghan { coefficient } | ArtificialStress::Principal { coefficient } => {
+                coefficient
+            }
             ArtificialStress::Component { b } => b,
         }
     }
@@ -96,16 +98,16 @@ impl ArtificialStress {
         let inv_rho2 = 1.0 / (rho * rho);
         match *self {
             ArtificialStress::None => DMat2::ZERO,
-            ArtificialStress::Monaghan { epsilon } => {
+            ArtificialStress::Monaghan { coefficient } => {
                 if p < 0.0 {
-                    DMat2::IDENTITY * (epsilon * p * inv_rho2) // −ε|p|/ρ² = εp/ρ² for p < 0
+                    DMat2::IDENTITY * (coefficient * p * inv_rho2) // −b|p|/ρ² = bp/ρ² for p < 0
                 } else {
                     DMat2::ZERO
                 }
             }
-            ArtificialStress::Principal { epsilon } => {
+            ArtificialStress::Principal { coefficient } => {
                 let r = |s: Real| {
-                    if s > 0.0 { -epsilon * s * inv_rho2 } else { 0.0 }
+                    if s > 0.0 { -coefficient * s * inv_rho2 } else { 0.0 }
                 };
                 principal_map(sigma, r)
             }
@@ -160,20 +162,21 @@ mod tests {
         // Pure compression: no correction in any form.
         let compression = DMat2::IDENTITY * -5.0;
         for form in [
-            ArtificialStress::Monaghan { epsilon: 0.2 },
-            ArtificialStress::Principal { epsilon: 0.2 },
+            ArtificialStress::Monaghan { coefficient: 0.2 },
+            ArtificialStress::Principal { coefficient: 0.2 },
             ArtificialStress::Component { b: 0.2 },
         ] {
             assert_eq!(form.tensor(compression, 5.0, rho), DMat2::ZERO);
         }
         // Uniaxial tension σ_xx = 4: R_xx = −0.2·4/4 = −0.2 for both tensor forms.
         let tension = DMat2::from_cols_array(&[4.0, 0.0, 0.0, -1.0]);
-        for form in [ArtificialStress::Principal { epsilon: 0.2 }, ArtificialStress::Component { b: 0.2 }] {
+        for form in [ArtificialStress::Principal { coefficient: 0.2 }, ArtificialStress::Component { b: 0.2 }]
+        {
             let r = form.tensor(tension, 0.0, rho);
             assert!((r.x_axis.x + 0.2).abs() < 1e-12 && r.y_axis.y.abs() < 1e-12, "{form:?}");
         }
         // Monaghan's form reads the pressure only: p = −4 gives R = −0.2 I.
-        let r = ArtificialStress::Monaghan { epsilon: 0.2 }.tensor(tension, -4.0, rho);
+        let r = ArtificialStress::Monaghan { coefficient: 0.2 }.tensor(tension, -4.0, rho);
         assert!(crate::sph::max_abs(r - DMat2::IDENTITY * -0.2) < 1e-12);
     }
 
@@ -228,7 +231,7 @@ mod tests {
     fn principal_form_is_rotation_invariant() {
         let rot = |t: Real| DMat2::from_cols(DVec2::new(t.cos(), t.sin()), DVec2::new(-t.sin(), t.cos()));
         let s = DMat2::from_cols_array(&[2.0, 0.0, 0.0, -3.0]);
-        let form = ArtificialStress::Principal { epsilon: 0.3 };
+        let form = ArtificialStress::Principal { coefficient: 0.3 };
         let q = rot(0.7);
         let rotated = form.tensor(q * s * q.transpose(), 0.0, 1.0);
         let expected = q * form.tensor(s, 0.0, 1.0) * q.transpose();

@@ -15,10 +15,10 @@ pub mod axisymmetric;
 pub mod constitutive;
 pub mod eos;
 pub mod equations;
+pub mod guard;
 pub mod kernel;
 pub mod neighbours;
 pub mod solver;
-pub mod team;
 pub mod walls;
 
 /// The solver's floating-point type.
@@ -28,12 +28,10 @@ pub use artificial_stress::ArtificialStress;
 pub use axisymmetric::Axisymmetry;
 pub use constitutive::{Constitutive, Rheology};
 pub use eos::Eos;
+pub use guard::{Divergence, Guard, Quantity};
 pub use kernel::Quintic;
 pub use neighbours::PeriodicX;
-pub use solver::{
-    Divergence, FluidState, Guard, Image, Indicators, Params, Quantity, SavedSolver, Solver, StageTimings,
-    WallStress,
-};
+pub use solver::{FluidState, Image, Indicators, Params, SavedSolver, Solver, StageTimings, WallStress};
 pub use walls::Wall;
 
 /// Largest absolute component of a 2×2 matrix.

@@ -1,6 +1,6 @@
 //! The explorer window: controls, the particle view (the shared renderer, as a texture), live plots.
 
-use super::worker::{Command, Event, Frame, ModelChange, Sample, Status};
+use super::worker::{Command, Event, Frame, ModelChange, RunStatus, Sample};
 use crate::case::{ArtificialStressForm, Case, Geometry, ModelName, PairWeightName, Symmetry};
 use crate::render::{self, Field, FrameSettings, Range, Snapshot};
 use crate::sph::Real;
@@ -56,7 +56,7 @@ pub struct Explorer {
     pub controls: Controls,
     snapshot: Option<Arc<Snapshot>>,
     case: Option<Arc<Case>>,
-    status: Status,
+    status: RunStatus,
     pub current: Series,
     pub previous: Vec<Series>,
     pub message: Option<(String, bool)>,
@@ -137,7 +137,7 @@ impl Explorer {
             },
             snapshot: None,
             case: Some(Arc::new(case.clone())),
-            status: Status::default(),
+            status: RunStatus::default(),
             current: Series { label: label_of(case), ..Series::default() },
             previous: Vec::new(),
             message: None,
@@ -223,7 +223,7 @@ impl Explorer {
     }
 
     /// The status of the last frame.
-    pub fn status(&self) -> &Status {
+    pub fn status(&self) -> &RunStatus {
         &self.status
     }
 

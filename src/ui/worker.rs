@@ -114,12 +114,12 @@ pub struct Frame {
     /// Samples since the previous delivered frame.
     pub samples: Vec<Sample>,
     pub events: Vec<Event>,
-    pub status: Status,
+    pub status: RunStatus,
 }
 
 /// Run status for the status bar.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Status {
+pub struct RunStatus {
     pub time: Real,
     pub step: u64,
     pub dt: Real,
@@ -393,10 +393,10 @@ fn superseded_dropped(batch: Vec<Command>) -> Vec<Command> {
     kept
 }
 
-fn status(run: &Run, paused: bool, diverged: bool, rate: Real) -> Status {
+fn status(run: &Run, paused: bool, diverged: bool, rate: Real) -> RunStatus {
     let s = &run.solver;
     let total: Real = s.timings.stages().iter().map(|(_, d)| d.as_secs_f64()).sum();
-    Status {
+    RunStatus {
         time: s.time,
         step: s.step,
         dt: s.params.dt,

@@ -221,6 +221,38 @@ enum Side {
     Back,
 }
 
+/// Calls `f(i, slice, value)` on the threads of `team` for each i, where slice is
+/// `data[start[i]..start[i + 1]]` and value is `per_target[i]`. Items of 64 targets (~10 µs on the
+/// drop) keep the threads finishing together.
+pub fn fill_ranges<T: Send, U: Send>(
+    team: &Team,
+    data: &mut [T],
+    start: &[usize],
+    per_target: &mut [U],
+    f: impl Fn(usize, &mut [T], &mut U) + Sync,
+) {
+    const CHUNK: usize = 64;
+    let n = start.len().saturating_sub(1);
+    let mut chunks = Vec::with_capacity(n / CHUNK + 1);
+    let (mut rest, mut rest_targets) = (data, &mut per_target[..n]);
+    let mut offset = 0;
+    for c0 in (0..n).step_by(CHUNK) {
+        let c1 = (c0 + CHUNK).min(n);
+        let (head, tail) = rest.split_at_mut(start[c1] - offset);
+        let (targets, targets_tail) = rest_targets.split_at_mut(c1 - c0);
+        chunks.push((c0, c1, head, targets));
+        offset = start[c1];
+        rest = tail;
+        rest_targets = targets_tail;
+    }
+    team.for_each(chunks, |(c0, c1, chunk, targets)| {
+        let base = start[c0];
+        for (i, value) in (c0..c1).zip(targets) {
+            f(i, &mut chunk[start[i] - base..start[i + 1] - base], value);
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
