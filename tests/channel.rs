@@ -93,9 +93,11 @@ fn newtonian_follows_the_series() {
 }
 
 #[test]
-fn error_decreases_with_resolution() {
-    // Oldroyd-B to t = 2 in a 0.24-long box (a whole number of spacings for both): the max error at
-    // r₀ = 0.02 must be below the one at r₀ = 0.04 (measured: 2.00 % and 1.16 % of U to t = 5).
+fn error_converges_at_an_observed_order() {
+    // Oldroyd-B to t = 2 in a 0.24-long box (a whole number of spacings for both): the max error
+    // against Waters & King falls with r₀ at an observed order p = log₂(e(0.04)/e(0.02)) of at least
+    // 0.5. The wall dummies sit on the wall line, a first-order approximation of the boundary, so
+    // p ≈ 1 is the most to expect; a p below 0.5 means convergence has stalled.
     let error = |r0: &str| {
         let c = case(
             "cases/poiseuille_oldroyd_b.toml",
@@ -106,7 +108,9 @@ fn error_decreases_with_resolution() {
         samples.iter().map(|&(t, u)| (u - wk.oldroyd_b_u(0.5, t)).abs() / wk.u0()).fold(0.0, Real::max)
     };
     let (coarse, fine) = (error("0.04"), error("0.02"));
-    assert!(fine < coarse, "error at r0 = 0.02: {fine}, at 0.04: {coarse}");
+    let order = (coarse / fine).log2();
+    eprintln!("max error {coarse:.5} at r0 = 0.04, {fine:.5} at 0.02: observed order {order:.3}");
+    assert!(order >= 0.5, "observed order {order:.3} (errors {coarse} at r0 = 0.04, {fine} at 0.02)");
 }
 
 #[test]

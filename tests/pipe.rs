@@ -137,10 +137,11 @@ fn axis_conditions_hold_on_the_innermost_ring() {
 }
 
 #[test]
-fn error_decreases_from_coarse_to_the_shipped_resolution() {
+fn error_converges_at_an_observed_order_down_to_the_shipped_resolution() {
     // Oldroyd-B to t = 2 in a 0.24-long pipe (a whole number of spacings for both): the max error
-    // at r₀ = 0.02 is below the one at 0.04 (measured to t = 5: 0.71 %, 0.45 %; at r₀ = 0.01 0.50 %,
-    // a floor set by the background pressure, docs/validation.md).
+    // falls from r₀ = 0.04 to 0.02 at an observed order p = log₂(e(0.04)/e(0.02)) of at least 0.5.
+    // Below 0.02 it stops falling (to t = 5: 0.71 %, 0.45 %, then 0.50 % at 0.01): a floor set by
+    // the background pressure's lattice error, as in the planar channel (docs/axisymmetric.md).
     let error = |r0: &str| {
         let c = case(
             "cases/pipe_oldroyd_b.toml",
@@ -150,7 +151,9 @@ fn error_decreases_from_coarse_to_the_shipped_resolution() {
         worst_error(&run_centreline(&c, 10).0, &pipe)
     };
     let (coarse, fine) = (error("0.04"), error("0.02"));
-    assert!(fine < coarse, "error at r0 = 0.02: {fine}, at 0.04: {coarse}");
+    let order = (coarse / fine).log2();
+    eprintln!("max error {coarse:.5} at r0 = 0.04, {fine:.5} at 0.02: observed order {order:.3}");
+    assert!(order >= 0.5, "observed order {order:.3} (errors {coarse} at r0 = 0.04, {fine} at 0.02)");
 }
 
 #[test]
