@@ -298,9 +298,7 @@ fn explorer_main(cli: &Cli) -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     };
-    if let Some(available) = ptt_sph::case::available_memory()
-        && let Err(e) = case.check_memory(available)
-    {
+    if let Err(e) = ptt_sph::ui::worker::fits_explorer(&case) {
         eprintln!("error: {e}");
         return ExitCode::from(EXIT_INVALID);
     }

@@ -20,7 +20,6 @@ pub fn params(case: &Case) -> Params {
 }
 
 fn setup(case: &Case) -> (Params, FluidState) {
-    let phys = case.physics();
     let r0 = case.discretisation.spacing;
     let rho0 = case.fluid.density;
     // Axisymmetric runs: each particle's area in the meridian plane, for its ring mass.
@@ -102,33 +101,7 @@ fn setup(case: &Case) -> (Params, FluidState) {
         }
     };
     let n = x.len();
-    let params = Params {
-        spacing: r0,
-        kernel: Quintic::new(case.smoothing_length()),
-        eos: Eos { c: phys.sound_speed, rho0, p_b: phys.background_pressure },
-        rheology: Rheology {
-            model: case.constitutive(),
-            eta_s: phys.eta_s,
-            eta_p: phys.eta_p,
-            lambda: phys.lambda,
-            epsilon: phys.epsilon,
-        },
-        body_force: DVec2::from(phys.body_force),
-        artificial_stress: case.artificial_stress(),
-        pair_weight: case.artificial_stress.pair_weight.into(),
-        artificial_viscosity: case.fluid.artificial_viscosity.unwrap_or(0.0),
-        periodic,
-        axisymmetry,
-        walls,
-        wall_stress: case.walls.polymer_stress.into(),
-        dt: case.dt(),
-        skin: 0.1 * Quintic::SUPPORT * case.smoothing_length(),
-        guard: Guard {
-            max_density_deviation: case.guard.max_density_deviation,
-            min_pair_distance: case.guard.min_pair_distance,
-            domain,
-        },
-    };
+    let params = physical(case, walls, periodic, axisymmetry, domain);
     let n_wall = match params.wall_stress {
         WallStress::Constitutive => params.walls.iter().map(|w| w.particles.len()).sum(),
         WallStress::Shepard => 0,
@@ -190,9 +163,77 @@ pub fn drop_rings(radius: Real, r0: Real) -> Vec<DVec2> {
     rings(radius, r0, 2.0 * PI, 0.5 * PI).into_iter().map(|(x, _)| x).collect()
 }
 
+/// The solver parameters of `case` on the geometry of `running` (walls, periodicity, axis and
+/// domain): what a parameter change in a running simulation needs, with no particles laid out.
+pub fn retuned(running: &Params, case: &Case) -> Params {
+    physical(case, running.walls.clone(), running.periodic, running.axisymmetry, running.guard.domain)
+}
+
+/// The case's physics, numerics and guard on a given geometry.
+fn physical(
+    case: &Case,
+    walls: Vec<Wall>,
+    periodic: Option<PeriodicX>,
+    axisymmetry: Option<Axisymmetry>,
+    domain: (DVec2, DVec2),
+) -> Params {
+    let phys = case.physics();
+    let r0 = case.discretisation.spacing;
+    let rho0 = case.fluid.density;
+    Params {
+        spacing: r0,
+        kernel: Quintic::new(case.smoothing_length()),
+        eos: Eos { c: phys.sound_speed, rho0, p_b: phys.background_pressure },
+        rheology: Rheology {
+            model: case.constitutive(),
+            eta_s: phys.eta_s,
+            eta_p: phys.eta_p,
+            lambda: phys.lambda,
+            epsilon: phys.epsilon,
+        },
+        body_force: DVec2::from(phys.body_force),
+        artificial_stress: case.artificial_stress(),
+        pair_weight: case.artificial_stress.pair_weight.into(),
+        artificial_viscosity: case.fluid.artificial_viscosity.unwrap_or(0.0),
+        periodic,
+        axisymmetry,
+        walls,
+        wall_stress: case.walls.polymer_stress.into(),
+        dt: case.dt(),
+        skin: 0.1 * Quintic::SUPPORT * case.smoothing_length(),
+        guard: Guard {
+            max_density_deviation: case.guard.max_density_deviation,
+            min_pair_distance: case.guard.min_pair_distance,
+            domain,
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_running_solver_retuned_to_new_parameters_gets_what_a_fresh_setup_gets() {
+        let coarse = ["discretisation.spacing=8e-4".to_string()];
+        for (name, sets) in [
+            ("drop_ptt", &coarse[..]),
+            ("drop_axisymmetric", &coarse),
+            ("poiseuille_ptt", &[]),
+            ("pipe_ptt", &[]),
+        ] {
+            let case = Case::builtin(name, sets).unwrap();
+            let running = params(&case);
+            let mut changed = case.clone();
+            (changed.model.epsilon, changed.model.we, changed.model.beta) = (0.4, 2.0, 0.3);
+            changed.artificial_stress.coefficient = 0.3;
+            assert_eq!(
+                format!("{:?}", retuned(&running, &changed)),
+                format!("{:?}", params(&changed)),
+                "{name}"
+            );
+        }
+    }
 
     #[test]
     fn half_drop_rings_hold_the_sphere_off_the_axis() {

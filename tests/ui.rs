@@ -563,3 +563,14 @@ fn a_diverged_run_shows_its_diagnosis_and_restarts() {
     until(&mut h, "the restart", |a| !a.status().diverged && a.status().time < 0.5 * diverged_at);
     close(h, thread);
 }
+
+#[test]
+fn the_explorer_refuses_a_run_too_large_to_explore() {
+    // The seed channel at r₀ = 2e-4 (the finest drop resolution): 5×10⁶ particles.
+    let fine =
+        Case::load(Path::new("cases/poiseuille_ptt.toml"), &["discretisation.spacing=2e-4".into()]).unwrap();
+    let e = worker::fits_explorer(&fine).unwrap_err().to_string();
+    assert!(e.contains("discretisation.spacing") && e.contains("--headless"), "{e}");
+    let coarse = Case::load(Path::new("cases/drop_ptt.toml"), &[]).unwrap();
+    assert!(worker::fits_explorer(&coarse).is_ok(), "the paper drop is explored");
+}

@@ -245,7 +245,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
             // The case a command works on: the one about to start, else the running one.
             let current = fresh.as_ref().unwrap_or(&run.case).clone();
             let mut start =
-                |c: Case, events: &mut Vec<Event>| match c.validate().and_then(|()| fits_memory(&c)) {
+                |c: Case, events: &mut Vec<Event>| match c.validate().and_then(|()| fits_explorer(&c)) {
                     Ok(()) => fresh = Some(c),
                     Err(e) => events.push(Event::Refused(e.to_string())),
                 };
@@ -253,7 +253,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                 Command::SetModel(change) => match change.apply_to(&current) {
                     Ok(case) if fresh.is_some() => fresh = Some(case),
                     Ok(case) => {
-                        run.solver.params = scenario::params(&case);
+                        run.solver.params = scenario::retuned(&run.solver.params, &case);
                         run.reference = Reference::for_case(&case);
                         run.case = case;
                         events.push(Event::Applied(run.solver.time));
@@ -365,8 +365,24 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
     }
 }
 
-/// Refuses a case whose run would not fit in the memory available.
-fn fits_memory(case: &Case) -> Result<(), crate::case::CaseError> {
+/// The most fluid particles the explorer runs: beyond it a step takes too long to explore (about
+/// 20 steps/s at 2×10⁵ on two cores) and building the run holds the window up; larger runs are
+/// for `--headless`.
+pub const MAX_EXPLORER_PARTICLES: Real = 2e5;
+
+/// Refuses a case the explorer should not start: more particles than it runs, or more memory than
+/// the machine has.
+pub fn fits_explorer(case: &Case) -> Result<(), crate::case::CaseError> {
+    let n = case.fluid_particles();
+    if n > MAX_EXPLORER_PARTICLES {
+        return Err(crate::case::CaseError::Invalid {
+            key: "discretisation.spacing".into(),
+            value: case.discretisation.spacing.to_string(),
+            reason: format!(
+                "about {n:.3e} particles; the explorer runs at most {MAX_EXPLORER_PARTICLES:.0e} (run it with --headless)"
+            ),
+        });
+    }
     match crate::case::available_memory() {
         Some(available) => case.check_memory(available),
         None => Ok(()),
