@@ -574,3 +574,17 @@ fn the_explorer_refuses_a_run_too_large_to_explore() {
     let coarse = Case::load(Path::new("cases/drop_ptt.toml"), &[]).unwrap();
     assert!(worker::fits_explorer(&coarse).is_ok(), "the paper drop is explored");
 }
+
+#[test]
+fn a_file_dialog_does_not_hold_up_the_window() {
+    // The native dialog runs on a thread of its own (here, with no desktop portal, it answers
+    // nothing at once): the window goes on drawing and answering its buttons meanwhile.
+    let (app, commands) = explorer();
+    let mut h = harness(app);
+    h.run();
+    h.get_by_label("Browse…").click();
+    h.run();
+    h.get_by_label("Pause").click();
+    h.run();
+    assert_eq!(commands.try_iter().collect::<Vec<_>>(), vec![Command::Pause]);
+}

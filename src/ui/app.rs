@@ -72,6 +72,8 @@ pub struct Explorer {
     pub plot_bounds: Vec<([Real; 2], [Real; 2])>,
     /// Frames being recorded into an animation.
     recording: Option<Recording>,
+    /// A native file dialog open on its own thread, and what its answer is for.
+    dialog: Option<(Dialog, std::sync::mpsc::Receiver<Option<PathBuf>>)>,
     texture: Option<egui::TextureHandle>,
     texture_key: Option<TextureKey>,
     /// Close the window after this many seconds (for CI).
@@ -84,6 +86,13 @@ pub struct Explorer {
     ui_seconds: Real,
     /// Solver steps/s of every frame received, reported on exit (median).
     solver_rates: Vec<Real>,
+}
+
+/// What a native file dialog was opened for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Dialog {
+    OpenCase,
+    OutputFolder,
 }
 
 /// An animation being recorded: its folder, the frames so far, the solver step of the last one.
@@ -147,6 +156,7 @@ impl Explorer {
             reset_plots: false,
             plot_bounds: Vec::new(),
             recording: None,
+            dialog: None,
             texture: None,
             texture_key: None,
             exit_after,
@@ -236,6 +246,7 @@ impl Explorer {
     pub fn show(&mut self, ui: &mut egui::Ui) {
         let started = std::time::Instant::now();
         self.receive();
+        self.dialog_answer();
         if let Some(limit) = self.exit_after
             && ui.input(|i| i.time) > limit
         {
@@ -317,6 +328,10 @@ impl Explorer {
                 self.send(Command::SetStepsPerFrame(speed));
             }
             ui.separator();
+            let folder = format!("Saves go to {} (choose another)", self.out_dir.display());
+            if ui.button("Folder…").on_hover_text(folder).clicked() {
+                self.open_dialog(Dialog::OutputFolder);
+            }
             if ui.button("Save frame").clicked() {
                 self.save_frame();
             }
@@ -429,9 +444,17 @@ impl Explorer {
                     .hint_text("case file or built-in name")
                     .desired_width(180.0),
             );
-            if ui.button("Open").clicked() {
+            if ui.button("Open").on_hover_text("The path or built-in name typed here").clicked() {
                 let spec = self.controls.case_path.trim().to_string();
-                self.load(&spec, &[]);
+                if spec.ends_with(".bin") {
+                    self.view = None;
+                    self.send(Command::LoadState(PathBuf::from(spec)));
+                } else {
+                    self.load(&spec, &[]);
+                }
+            }
+            if ui.button("Browse…").on_hover_text("A case file (.toml) or a saved state (.bin)").clicked() {
+                self.open_dialog(Dialog::OpenCase);
             }
         });
 
@@ -773,6 +796,59 @@ impl Explorer {
             Ok(()) => (format!("saved {} (run it with --headless)", path.display()), false),
             Err(e) => (format!("{e:#}"), true),
         });
+    }
+
+    /// Opens a native file dialog on a thread of its own, so the window keeps drawing; the answer
+    /// arrives in [`Self::dialog_answer`].
+    fn open_dialog(&mut self, purpose: Dialog) {
+        if self.dialog.is_some() {
+            return;
+        }
+        let (tx, rx) = std::sync::mpsc::channel();
+        let start = std::env::current_dir().unwrap_or_default();
+        std::thread::spawn(move || {
+            let dialog = rfd::FileDialog::new().set_directory(start);
+            let answer = match purpose {
+                Dialog::OpenCase => dialog
+                    .add_filter("case or saved state", &["toml", "bin"])
+                    .set_title("Open a case or a saved state")
+                    .pick_file(),
+                Dialog::OutputFolder => {
+                    dialog.set_title("Folder for saved frames, CSV, cases and states").pick_folder()
+                }
+            };
+            let _ = tx.send(answer);
+        });
+        self.dialog = Some((purpose, rx));
+    }
+
+    /// Acts on a file dialog's answer, once it has one (a cancelled dialog answers nothing).
+    fn dialog_answer(&mut self) {
+        let Some((purpose, rx)) = &self.dialog else { return };
+        let answer = match rx.try_recv() {
+            Ok(answer) => answer,
+            Err(std::sync::mpsc::TryRecvError::Empty) => return,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => None,
+        };
+        let purpose = *purpose;
+        self.dialog = None;
+        let Some(path) = answer else { return };
+        match purpose {
+            Dialog::OpenCase => {
+                // The path field shows what was opened, for the next Open or a script.
+                self.controls.case_path = path.display().to_string();
+                if path.extension().is_some_and(|e| e == "bin") {
+                    self.view = None;
+                    self.send(Command::LoadState(path));
+                } else {
+                    self.load(&path.display().to_string(), &[]);
+                }
+            }
+            Dialog::OutputFolder => {
+                self.message = Some((format!("saves go to {}", path.display()), false));
+                self.out_dir = path;
+            }
+        }
     }
 
     /// Starts a recording, or ends one and joins its frames into an animated PNG.
