@@ -76,8 +76,9 @@ struct Cli {
     /// Replace another case's results in the output folder.
     #[arg(long)]
     overwrite: bool,
-    /// Worker threads (default: all cores). Results do not depend on it.
-    #[arg(long)]
+    /// Worker threads (default: all cores), also for bench, soak, sweep and figures. Results do not
+    /// depend on it.
+    #[arg(long, global = true)]
     threads: Option<usize>,
     /// Explorer: close the window after this many seconds (for scripted screenshots).
     #[arg(long)]
