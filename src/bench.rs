@@ -331,65 +331,6 @@ pub fn render_seconds(repeats: usize) -> anyhow::Result<(usize, Real)> {
     Ok((solver.n_fluid(), median(times)))
 }
 
-/// One soak report of the seed channel.
-pub struct SoakReport {
-    pub step: u64,
-    pub time: Real,
-    /// (M − M₀)/M₀.
-    pub mass_change: Real,
-    /// mean ρ/ρ₀ − 1.
-    pub mean_density_drift: Real,
-    /// max_y |τ_xy(y) + τ_xy(L − y)| / max|τ_xy| (τ_xy is odd about the centreline).
-    pub tau_antisymmetry: Real,
-    /// max_y |u(y) − u(L − y)| / max u.
-    pub u_asymmetry: Real,
-    /// max |v| over the fluid (the flow is parallel: v = 0 exactly).
-    pub max_v: Real,
-}
-
-/// Runs the seed PTT channel (with `overrides`) for `steps`, calling `report` every `every` steps.
-pub fn soak(
-    overrides: &[String],
-    steps: u64,
-    every: u64,
-    mut report: impl FnMut(&SoakReport),
-) -> anyhow::Result<()> {
-    let sets = [overrides, &["time.end=1e9".to_string()]].concat();
-    let case = Case::builtin("poiseuille_ptt", &sets)?;
-    let mut solver = scenario::build(&case);
-    let height = match case.geometry() {
-        crate::case::Geometry::Channel(c) => c.height,
-        _ => anyhow::bail!("the soak case must be a channel"),
-    };
-    let m0 = solver.total_mass();
-    let rho0 = solver.params.eos.rho0;
-    for _ in 0..steps {
-        solver.advance()?;
-        if solver.step.is_multiple_of(every.max(1)) || solver.step == steps {
-            let profile = crate::analysis::probes::channel_profile(&solver, height, 40);
-            let n = profile.len();
-            let tau_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[2].abs())).max(1e-300);
-            let u_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[1].abs())).max(1e-300);
-            let (mut ta, mut ua) = (0.0, 0.0);
-            for k in 0..n {
-                ta = Real::max(ta, (profile[k][2] + profile[n - 1 - k][2]).abs() / tau_max);
-                ua = Real::max(ua, (profile[k][1] - profile[n - 1 - k][1]).abs() / u_max);
-            }
-            let s = &solver.state;
-            report(&SoakReport {
-                step: solver.step,
-                time: solver.time,
-                mass_change: solver.total_mass() / m0 - 1.0,
-                mean_density_drift: s.rho.iter().sum::<Real>() / (s.len() as Real * rho0) - 1.0,
-                tau_antisymmetry: ta,
-                u_asymmetry: ua,
-                max_v: s.v.iter().fold(0.0, |a: Real, v| a.max(v.y.abs())),
-            });
-        }
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -195,7 +195,7 @@ fn sweep_main(
 }
 
 fn soak_main(steps: u64, every: u64, sets: &[String]) -> ExitCode {
-    let result = ptt_sph::bench::soak(sets, steps, every, |r| {
+    let result = ptt_sph::analysis::soak::soak(sets, steps, every, |r| {
         say!(
             "step={} t={:.3} mass_change={:.3e} mean_density_drift={:.3e} tau_xy_antisymmetry={:.3e} u_asymmetry={:.3e} max_v={:.3e}",
             r.step,

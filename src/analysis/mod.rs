@@ -3,3 +3,4 @@
 pub mod analytical;
 pub mod pipe;
 pub mod probes;
+pub mod soak;
