@@ -573,6 +573,12 @@ impl Case {
         ))
     }
 
+    /// [`Self::check_memory`] against what this machine has ([`available_memory`]; nothing is
+    /// refused where it cannot tell).
+    pub fn check_machine_memory(&self) -> Result<(), CaseError> {
+        available_memory().map_or(Ok(()), |available| self.check_memory(available))
+    }
+
     /// The case as TOML text that `Case::from_toml` reads back.
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
         toml::to_string(self)

@@ -15,8 +15,10 @@
 //! A new field or a changed meaning raises the version; a file of another version is refused.
 
 use crate::analysis::analytical::LineState;
+use crate::analysis::probes::Reference;
 use crate::case::Case;
-use crate::sph::{Real, SavedSolver};
+use crate::scenario;
+use crate::sph::{Real, SavedSolver, Solver};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -73,6 +75,26 @@ pub enum CheckpointError {
 }
 
 impl Checkpoint {
+    /// The checkpoint of `solver` running `case`, with the run loop's own state `run`.
+    pub fn new(case: &Case, solver: &Solver, run: RunProgress) -> Result<Self, toml::ser::Error> {
+        Ok(Self {
+            program_version: env!("CARGO_PKG_VERSION").to_string(),
+            case_toml: case.to_toml()?,
+            solver: solver.saved(),
+            run,
+        })
+    }
+
+    /// The solver and the reference it continues with, for `case` (checked with
+    /// [`Self::check_case`] or read from the checkpoint itself), and the run loop's state.
+    pub fn resume(self, case: &Case) -> (Solver, Option<Reference>, RunProgress) {
+        let mut reference = Reference::for_case(case);
+        if let Some(r) = reference.as_mut() {
+            r.restore(self.run.reference.clone());
+        }
+        (Solver::resume(scenario::params(case), self.solver), reference, self.run)
+    }
+
     /// The case it holds.
     pub fn case(&self, path: &Path) -> Result<Case, CheckpointError> {
         Case::from_toml(&self.case_toml, &path.display().to_string(), "", &[])

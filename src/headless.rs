@@ -237,12 +237,8 @@ pub fn run_from(
     let (mut solver, mut reference, resumed) = match start {
         Start::Initial => (scenario::build(case), Reference::for_case(case), None),
         Start::Checkpoint(cp) => {
-            let Checkpoint { solver, run, .. } = *cp;
-            let mut reference = Reference::for_case(case);
-            if let Some(r) = reference.as_mut() {
-                r.restore(run.reference.clone());
-            }
-            (Solver::resume(scenario::params(case), solver), reference, Some(run))
+            let (solver, reference, run) = cp.resume(case);
+            (solver, reference, Some(run))
         }
     };
     let initial_mass = resumed.as_ref().map_or_else(|| solver.total_mass(), |r| r.initial_mass);
@@ -367,24 +363,20 @@ pub fn run_from(
             let read = |path: &Path| {
                 fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
             };
-            let checkpoint = Checkpoint {
-                program_version: env!("CARGO_PKG_VERSION").to_string(),
-                case_toml: case.to_toml().map_err(|e| io(e.into()))?,
-                solver: solver.saved(),
-                run: RunProgress {
-                    probes_csv: read(&probes_path).map_err(io)?,
-                    profiles_csv: match profile_csv {
-                        Some(_) => Some(read(&profiles_path).map_err(io)?),
-                        None => None,
-                    },
-                    next_profile,
-                    max_u_p2_error: max_err,
-                    initial_mass,
-                    frames_written: frames.as_ref().map_or(frames_before, |f| f.written()),
-                    vtk_series: vtk.as_ref().map_or_else(Vec::new, |v| v.series().to_vec()),
-                    reference: reference.as_ref().and_then(Reference::saved),
+            let run = RunProgress {
+                probes_csv: read(&probes_path).map_err(io)?,
+                profiles_csv: match profile_csv {
+                    Some(_) => Some(read(&profiles_path).map_err(io)?),
+                    None => None,
                 },
+                next_profile,
+                max_u_p2_error: max_err,
+                initial_mass,
+                frames_written: frames.as_ref().map_or(frames_before, |f| f.written()),
+                vtk_series: vtk.as_ref().map_or_else(Vec::new, |v| v.series().to_vec()),
+                reference: reference.as_ref().and_then(Reference::saved),
             };
+            let checkpoint = Checkpoint::new(case, &solver, run).map_err(|e| io(e.into()))?;
             checkpoint.write(&checkpoint_path).map_err(io)?;
         }
         if stop {

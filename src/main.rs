@@ -389,9 +389,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     };
-    if let Some(available) = ptt_sph::case::available_memory()
-        && let Err(e) = case.check_memory(available)
-    {
+    if let Err(e) = case.check_machine_memory() {
         eprintln!("error: {e}");
         return ExitCode::from(EXIT_INVALID);
     }

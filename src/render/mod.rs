@@ -474,14 +474,13 @@ pub fn write_animation(frames: &[PathBuf], path: &Path) -> anyhow::Result<()> {
     use anyhow::Context;
     let Some(first) = frames.first() else { anyhow::bail!("no frames to animate into {}", path.display()) };
     let size = image::image_dimensions(first).with_context(|| format!("cannot read {}", first.display()))?;
-    let tmp = path.with_extension("png.tmp");
-    let file = std::fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    let mut bytes = Vec::new();
+    let mut encoder = png::Encoder::new(&mut bytes, size.0, size.1);
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.set_animated(frames.len() as u32, 0)?;
     encoder.set_frame_delay(1, ANIMATION_FPS)?;
-    let mut writer = encoder.write_header().with_context(|| format!("cannot write {}", tmp.display()))?;
+    let mut writer = encoder.write_header()?;
     for frame in frames {
         let img = image::open(frame).with_context(|| format!("cannot read {}", frame.display()))?.to_rgba8();
         anyhow::ensure!(
@@ -493,23 +492,17 @@ pub fn write_animation(frames: &[PathBuf], path: &Path) -> anyhow::Result<()> {
             size.0,
             size.1
         );
-        writer.write_image_data(img.as_raw()).with_context(|| format!("cannot write {}", tmp.display()))?;
+        writer.write_image_data(img.as_raw())?;
     }
-    writer.finish().with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+    writer.finish()?;
+    crate::headless::write_atomic(path, &bytes)
 }
 
 /// Saves a PNG through a temporary file and a rename, so no half-written frame is ever seen.
 pub fn save_png_atomic(img: &RgbaImage, path: &Path) -> anyhow::Result<()> {
-    use anyhow::Context;
-    let tmp = path.with_extension("png.tmp");
-    if let Err(e) = img.save_with_format(&tmp, image::ImageFormat::Png) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(anyhow::Error::new(e).context(format!("cannot write {}", path.display())));
-    }
-    std::fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+    let mut bytes = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)?;
+    crate::headless::write_atomic(path, &bytes)
 }
 
 #[cfg(test)]

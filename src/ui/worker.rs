@@ -174,27 +174,18 @@ impl Run {
     fn resumed(path: &Path) -> Result<Self, CheckpointError> {
         let checkpoint = Checkpoint::read(path)?;
         let case = checkpoint.case(path)?;
-        let mut reference = Reference::for_case(&case);
-        if let Some(r) = reference.as_mut() {
-            r.restore(checkpoint.run.reference);
-        }
-        let solver = Solver::resume(scenario::params(&case), checkpoint.solver);
+        let (solver, reference, _) = checkpoint.resume(&case);
         Ok(Self { next_sample: solver.time, case, solver, reference })
     }
 
     /// Writes the state as a checkpoint (no files of a headless run travel with it).
     fn save(&self, path: &Path) -> anyhow::Result<()> {
-        let checkpoint = Checkpoint {
-            program_version: env!("CARGO_PKG_VERSION").to_string(),
-            case_toml: self.case.to_toml()?,
-            solver: self.solver.saved(),
-            run: RunProgress {
-                initial_mass: self.solver.total_mass(),
-                reference: self.reference.as_ref().and_then(Reference::saved),
-                ..RunProgress::default()
-            },
+        let run = RunProgress {
+            initial_mass: self.solver.total_mass(),
+            reference: self.reference.as_ref().and_then(Reference::saved),
+            ..RunProgress::default()
         };
-        checkpoint.write(path)
+        Checkpoint::new(&self.case, &self.solver, run)?.write(path)
     }
 }
 
@@ -383,10 +374,7 @@ pub fn fits_explorer(case: &Case) -> Result<(), crate::case::CaseError> {
             ),
         });
     }
-    match crate::case::available_memory() {
-        Some(available) => case.check_memory(available),
-        None => Ok(()),
-    }
+    case.check_machine_memory()
 }
 
 /// The commands of one batch without those a later one makes moot: a parameter change or end
