@@ -2,9 +2,9 @@
 //! `case=NAME particles=N threads=T particle_steps_per_s=X ...`.
 
 use crate::case::Case;
-use crate::scenario;
+use crate::run::{Advanced, Run};
 use crate::sph::Real;
-use crate::sph::Solver;
+use std::ops::ControlFlow;
 use std::sync::Barrier;
 use std::time::Instant;
 
@@ -94,7 +94,7 @@ fn pools() -> anyhow::Result<[rayon::ThreadPool; 2]> {
 }
 
 /// One timed run of a case: rate, particles, neighbours, simulated time per step, peak heap.
-struct Run {
+struct Timed {
     rate: Real,
     particles: usize,
     neighbours: Real,
@@ -102,30 +102,36 @@ struct Run {
     peak: Real,
 }
 
-/// The case's solver after its warm-up steps.
-fn warmed_up(case: &Case) -> anyhow::Result<Solver> {
-    let mut solver = scenario::build(case);
-    for _ in 0..WARM_UP_STEPS {
-        solver.advance()?;
+/// A run of the case after its warm-up steps; it has no end time (the bench counts steps).
+fn warmed_up(case: &Case) -> anyhow::Result<Run> {
+    let mut unending = case.clone();
+    unending.time.end = Real::INFINITY;
+    let mut run = Run::new(unending);
+    take_steps(&mut run, WARM_UP_STEPS)?;
+    Ok(run)
+}
+
+fn take_steps(run: &mut Run, steps: u64) -> anyhow::Result<()> {
+    match run.advance(steps, |_| ControlFlow::<()>::Continue(())) {
+        Advanced::Diverged(d) => Err((*d).into()),
+        _ => Ok(()),
     }
-    Ok(solver)
 }
 
 /// Wall time of `steps` steps [s].
-fn seconds_of(solver: &mut Solver, steps: u64) -> anyhow::Result<Real> {
+fn seconds_of(run: &mut Run, steps: u64) -> anyhow::Result<Real> {
     let start = Instant::now();
-    for _ in 0..steps {
-        solver.advance()?;
-    }
+    take_steps(run, steps)?;
     Ok(start.elapsed().as_secs_f64())
 }
 
-fn run_once(case: &Case, steps: u64) -> anyhow::Result<Run> {
+fn run_once(case: &Case, steps: u64) -> anyhow::Result<Timed> {
     let baseline = memory::reset_peak();
-    let mut solver = warmed_up(case)?;
-    let secs = seconds_of(&mut solver, steps)?;
+    let mut run = warmed_up(case)?;
+    let secs = seconds_of(&mut run, steps)?;
+    let solver = &run.solver;
     let n = solver.n_fluid();
-    Ok(Run {
+    Ok(Timed {
         rate: n as Real * steps as Real / secs,
         particles: n,
         neighbours: solver.mean_neighbours(),
@@ -143,8 +149,8 @@ fn copies_rate(case: &Case, steps: u64, pools: &[rayon::ThreadPool; 2]) -> anyho
         pool.install(|| {
             let warm = warmed_up(case);
             start.wait(); // also when the warm-up failed, so that the other copy is not left waiting
-            let mut solver = warm?;
-            Ok::<_, anyhow::Error>((solver.n_fluid(), seconds_of(&mut solver, steps)?))
+            let mut run = warm?;
+            Ok::<_, anyhow::Error>((run.solver.n_fluid(), seconds_of(&mut run, steps)?))
         })
     };
     let runs = std::thread::scope(|s| {
@@ -173,7 +179,7 @@ pub fn measure(c: &BenchCase, repeats: usize) -> anyhow::Result<Vec<BenchResult>
     let overrides: Vec<String> = c.overrides.iter().map(|s| s.to_string()).collect();
     let case = Case::builtin(c.file, &overrides)?;
     let (pools, copy_pools) = (pools()?, [pool(1)?, pool(1)?]);
-    let mut runs: Vec<Vec<Run>> = THREADS.iter().map(|_| Vec::new()).collect();
+    let mut runs: Vec<Vec<Timed>> = THREADS.iter().map(|_| Vec::new()).collect();
     let mut copies = Vec::new();
     for _ in 0..repeats.max(1) {
         for (pool, runs) in pools.iter().zip(&mut runs) {
@@ -317,7 +323,7 @@ pub mod memory {
 /// coloured by |v|, over `repeats` renders [s].
 pub fn render_seconds(repeats: usize) -> anyhow::Result<(usize, Real)> {
     let case = Case::builtin("drop_ptt", &[])?;
-    let solver = scenario::build(&case);
+    let solver = crate::scenario::build(&case);
     let snapshot = crate::render::Snapshot::of(&solver, &case);
     let settings = crate::render::FrameSettings::default();
     let times = (0..repeats.max(1))

@@ -587,7 +587,7 @@ fn drop_sequence(plan: &Plan, progress: &Progress) -> anyhow::Result<image::Rgba
             let end = case.time.end;
             progress
                 .run(file, |report| {
-                    headless::simulate(&case, |s| {
+                    crate::run::simulate(&case, |s| {
                         report(s.time / end);
                         if next < times.len() && s.time >= times[next] {
                             let mut snap = Snapshot::of(s, &case);

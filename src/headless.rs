@@ -1,15 +1,16 @@
 //! `--headless`: run a case to its end time and write probes, profiles and a summary.
 
-use crate::analysis::probes::{self, ProbeRow, Reference};
+use crate::analysis::probes::{self, Reference};
 use crate::case::{Case, Geometry, Physics, TimeStepLimits};
 use crate::checkpoint::{Checkpoint, RunProgress};
-use crate::scenario;
-use crate::sph::{Divergence, Indicators, Real, Solver};
+use crate::run::{Advanced, Run};
+use crate::sph::{Divergence, Indicators, Real};
 use crate::vtk::VtkWriter;
 use anyhow::Context;
 use serde::Serialize;
 use std::fs::{self, File};
 use std::io::Write;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -234,158 +235,41 @@ pub fn run_from(
     let started = Instant::now();
     let heap_before = crate::bench::memory::reset_peak();
     let io = RunError::Io;
-    let (mut solver, mut reference, resumed) = match start {
-        Start::Initial => (scenario::build(case), Reference::for_case(case), None),
+    let (mut run, resumed) = match start {
+        Start::Initial => (Run::new(case.clone()), None),
         Start::Checkpoint(cp) => {
-            let (solver, reference, run) = cp.resume(case);
-            (solver, reference, Some(run))
+            let (run, progress) = Run::resumed(case.clone(), *cp);
+            (run, Some(progress))
         }
     };
-    let initial_mass = resumed.as_ref().map_or_else(|| solver.total_mass(), |r| r.initial_mass);
-    let u_scale = case.physics().velocity_scale;
-    let mut max_err: Option<Real> = resumed.as_ref().and_then(|r| r.max_u_p2_error);
-    let track = |row: &ProbeRow, max_err: &mut Option<Real>| {
-        if let (Some(u), Some(r)) = (row.get("u_p2"), row.get("u_p2_ref")) {
-            let e = (u - r).abs() / u_scale;
-            *max_err = Some(max_err.map_or(e, |m: Real| m.max(e)));
+    let mut files = Files::open(&mut run, opts, resumed).map_err(io)?;
+    let ended = run.complete(|run| {
+        if run.due(run.case.output.probe_interval) {
+            progress(run.solver.time);
         }
-    };
-    let write_probe =
-        |w: &mut CsvWriter, row: &ProbeRow| w.row(&row.values.iter().map(|(_, v)| *v).collect::<Vec<_>>());
-
-    let probes_path = opts.out.join("probes.csv");
-    let mut probe_csv = match &resumed {
-        None => {
-            let first = probes::probes(case, &solver, reference.as_ref());
-            let header: Vec<&str> = first.values.iter().map(|(n, _)| *n).collect();
-            let mut w = CsvWriter::create(&probes_path, &header).map_err(io)?;
-            write_probe(&mut w, &first).map_err(io)?;
-            track(&first, &mut max_err);
-            w
+        match files.after_step(run, opts.stop_at) {
+            Ok(false) => ControlFlow::Continue(()),
+            Ok(true) => ControlFlow::Break(None),
+            Err(e) => ControlFlow::Break(Some(e)),
         }
-        Some(r) => CsvWriter::resume(&probes_path, &r.probes_csv).map_err(io)?,
-    };
-    let channel_height = match case.geometry() {
-        Geometry::Channel(c) => Some(c.height),
-        Geometry::Pipe(p) => Some(p.radius),
-        Geometry::Drop(_) => None,
-    };
-    let profiles_path = opts.out.join("profiles.csv");
-    let mut profile_csv = match (channel_height, resumed.as_ref().and_then(|r| r.profiles_csv.as_ref())) {
-        (None, _) => None,
-        (Some(_), Some(text)) => Some(CsvWriter::resume(&profiles_path, text).map_err(io)?),
-        (Some(_), None) => Some(
-            CsvWriter::create(&profiles_path, &["t", "y", "u", "tau_xy", "tau_xx", "tau_yy", "u_ref"])
-                .map_err(io)?,
-        ),
-    };
-    let frames_before = resumed.as_ref().map_or(0, |r| r.frames_written);
-    let mut frames = match &opts.frames {
-        Some(settings) => Some(
-            crate::render::FrameWriter::resume(&opts.out, settings.clone(), case, frames_before)
-                .map_err(io)?,
-        ),
-        None => None,
-    };
-    let mut vtk = match (case.output.vtk, &resumed) {
-        (false, _) => None,
-        (true, None) => Some(VtkWriter::new(&opts.out).map_err(io)?),
-        (true, Some(r)) => Some(VtkWriter::resume(&opts.out, r.vtk_series.clone()).map_err(io)?),
-    };
-    if resumed.is_none() {
-        if let Some(f) = frames.as_mut() {
-            f.write(&solver).map_err(io)?;
-        }
-        if let Some(v) = vtk.as_mut() {
-            v.write(&solver, case).map_err(io)?;
-        }
-    }
-
-    let dt = solver.params.dt;
-    let n_steps = case.steps();
-    let every = |interval: Real| ((interval / dt).round() as u64).max(1);
-    let (probe_every, frame_every) = (every(case.output.probe_interval), every(case.output.frame_interval));
-    let checkpoint_every = case.output.checkpoint_interval.map(every);
-    let checkpoint_path = opts.out.join("checkpoint.bin");
-    let mut profile_times: Vec<Real> = case.output.profile_times.clone();
-    profile_times.sort_by(Real::total_cmp);
-    let mut next_profile = resumed.as_ref().map_or(0, |r| r.next_profile);
-
-    let mut status = Outcome::Completed;
-    let mut divergence = None;
-    while solver.step < n_steps {
-        if let Err(d) = solver.advance() {
-            status = Outcome::Diverged {
+    });
+    let (status, divergence) = match ended {
+        Advanced::Diverged(d) => (
+            Outcome::Diverged {
                 diagnosis: d.to_string(),
                 step: d.step,
                 time: d.time,
                 particle: d.particle,
                 quantity: format!("{:?}", d.quantity),
-            };
-            divergence = Some(d);
-            break;
-        }
-        let last = solver.step == n_steps;
-        if solver.step.is_multiple_of(probe_every) || last {
-            if let Some(r) = reference.as_mut() {
-                r.advance_to(solver.time);
-            }
-            let row = probes::probes(case, &solver, reference.as_ref());
-            track(&row, &mut max_err);
-            write_probe(&mut probe_csv, &row).map_err(io)?;
-            progress(solver.time);
-        }
-        while let (Some(h), Some(&t)) = (channel_height, profile_times.get(next_profile)) {
-            if solver.time + 0.5 * dt < t {
-                break;
-            }
-            if let Some(r) = reference.as_mut() {
-                r.advance_to(solver.time);
-            }
-            let w = profile_csv.as_mut().ok_or_else(|| io(anyhow::anyhow!("no profile file")))?;
-            for [y, u, xy, xx, yy] in probes::channel_profile(&solver, h, 40) {
-                let u_ref = reference.as_ref().map_or(Real::NAN, |r| r.u(y, solver.time));
-                w.row(&[solver.time, y, u, xy, xx, yy, u_ref]).map_err(io)?;
-            }
-            next_profile += 1;
-        }
-        if solver.step.is_multiple_of(frame_every) || last {
-            if let Some(f) = frames.as_mut() {
-                f.write(&solver).map_err(io)?;
-            }
-            if let Some(v) = vtk.as_mut() {
-                v.write(&solver, case).map_err(io)?;
-            }
-        }
-        let stop = opts.stop_at.is_some_and(|t| solver.time + 0.5 * dt >= t) && !last;
-        let due = checkpoint_every.is_some_and(|k| solver.step.is_multiple_of(k) || last);
-        if stop || due {
-            let read = |path: &Path| {
-                fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
-            };
-            let run = RunProgress {
-                probes_csv: read(&probes_path).map_err(io)?,
-                profiles_csv: match profile_csv {
-                    Some(_) => Some(read(&profiles_path).map_err(io)?),
-                    None => None,
-                },
-                next_profile,
-                max_u_p2_error: max_err,
-                initial_mass,
-                frames_written: frames.as_ref().map_or(frames_before, |f| f.written()),
-                vtk_series: vtk.as_ref().map_or_else(Vec::new, |v| v.series().to_vec()),
-                reference: reference.as_ref().and_then(Reference::saved),
-            };
-            let checkpoint = Checkpoint::new(case, &solver, run).map_err(|e| io(e.into()))?;
-            checkpoint.write(&checkpoint_path).map_err(io)?;
-        }
-        if stop {
-            status = Outcome::Stopped { checkpoint: checkpoint_path.clone() };
-            break;
-        }
-    }
+            },
+            Some(d),
+        ),
+        Advanced::Broke(Some(e)) => return Err(io(e)),
+        Advanced::Broke(None) => (Outcome::Stopped { checkpoint: files.checkpoint_path() }, None),
+        Advanced::Steps | Advanced::Finished => (Outcome::Completed, None),
+    };
 
-    let animation = match (&frames, opts.animate) {
+    let animation = match (&files.frames, opts.animate) {
         (Some(f), true) => {
             let path = opts.out.join("animation.png");
             crate::render::write_animation(&f.paths(), &path).map_err(io)?;
@@ -393,11 +277,12 @@ pub fn run_from(
         }
         _ => None,
     };
+    let solver = &run.solver;
     let summary = Summary {
         case_name: case.name.clone(),
         case: case.clone(),
         physics: case.physics(),
-        dt,
+        dt: solver.params.dt,
         dt_limits: case.time_step_limits(),
         particles: Particles { fluid: solver.n_fluid(), wall: solver.n_wall() },
         steps: solver.step,
@@ -410,7 +295,7 @@ pub fn run_from(
             .iter()
             .map(|(n, d)| (n.to_string(), d.as_secs_f64()))
             .collect(),
-        mass: MassBalance { initial: initial_mass, r#final: solver.total_mass() },
+        mass: MassBalance { initial: files.initial_mass, r#final: solver.total_mass() },
         memory: {
             let peak = crate::bench::memory::peak().saturating_sub(heap_before);
             MemoryUse {
@@ -420,27 +305,176 @@ pub fn run_from(
             }
         },
         final_indicators: solver.indicators().into(),
-        reference: reference.as_ref().map(|r| r.name().to_string()),
-        max_u_p2_error: max_err,
-        frames_written: frames.as_ref().map_or(0, |f| f.written()),
+        reference: run.reference.as_ref().map(|r| r.name().to_string()),
+        max_u_p2_error: files.max_u_p2_error,
+        frames_written: files.frames.as_ref().map_or(0, |f| f.written()),
         animation,
         status,
     };
     let json = serde_json::to_string_pretty(&summary).map_err(|e| io(e.into()))?;
     write_atomic(&opts.out.join("summary.json"), json.as_bytes()).map_err(io)?;
     match divergence {
-        Some(d) => Err(RunError::Diverged(Box::new(d), Box::new(summary))),
+        Some(d) => Err(RunError::Diverged(d, Box::new(summary))),
         None => Ok(summary),
     }
 }
 
-/// Runs a case in memory (no files), returning the solver at the end or the divergence.
-pub fn simulate(case: &Case, mut each_step: impl FnMut(&Solver)) -> Result<Solver, Box<Divergence>> {
-    let mut solver = scenario::build(case);
-    let n_steps = case.steps();
-    while solver.step < n_steps {
-        solver.advance().map_err(Box::new)?;
-        each_step(&solver);
+/// The files of a headless run, written as the run goes: probes, profiles, frames, VTK and
+/// checkpoints.
+struct Files {
+    out: PathBuf,
+    probes: CsvWriter,
+    /// The channel's height or the pipe's radius, and the profile file, for those geometries.
+    profiles: Option<(Real, CsvWriter)>,
+    /// Profile times still due, earliest first.
+    profile_times: Vec<Real>,
+    next_profile: usize,
+    frames: Option<crate::render::FrameWriter>,
+    frames_before: usize,
+    vtk: Option<VtkWriter>,
+    max_u_p2_error: Option<Real>,
+    initial_mass: Real,
+}
+
+impl Files {
+    /// Creates the files of a new run with their first rows and frames, or continues those of the
+    /// run a checkpoint was written by.
+    fn open(run: &mut Run, opts: &RunOptions, resumed: Option<RunProgress>) -> anyhow::Result<Self> {
+        let out = opts.out.clone();
+        let case = run.case.clone();
+        let probes_path = out.join("probes.csv");
+        let probes = match &resumed {
+            Some(r) => CsvWriter::resume(&probes_path, &r.probes_csv)?,
+            None => {
+                let first = run.probes();
+                let header: Vec<&str> = first.values.iter().map(|(n, _)| *n).collect();
+                CsvWriter::create(&probes_path, &header)?
+            }
+        };
+        let height = match case.geometry() {
+            Geometry::Channel(c) => Some(c.height),
+            Geometry::Pipe(p) => Some(p.radius),
+            Geometry::Drop(_) => None,
+        };
+        let profiles_path = out.join("profiles.csv");
+        let profiles = match (height, resumed.as_ref().and_then(|r| r.profiles_csv.as_ref())) {
+            (None, _) => None,
+            (Some(h), Some(text)) => Some((h, CsvWriter::resume(&profiles_path, text)?)),
+            (Some(h), None) => Some((
+                h,
+                CsvWriter::create(&profiles_path, &["t", "y", "u", "tau_xy", "tau_xx", "tau_yy", "u_ref"])?,
+            )),
+        };
+        let frames_before = resumed.as_ref().map_or(0, |r| r.frames_written);
+        let frames = match &opts.frames {
+            Some(settings) => {
+                Some(crate::render::FrameWriter::resume(&out, settings.clone(), &case, frames_before)?)
+            }
+            None => None,
+        };
+        let vtk = match (case.output.vtk, &resumed) {
+            (false, _) => None,
+            (true, None) => Some(VtkWriter::new(&out)?),
+            (true, Some(r)) => Some(VtkWriter::resume(&out, r.vtk_series.clone())?),
+        };
+        let mut profile_times = case.output.profile_times.clone();
+        profile_times.sort_by(Real::total_cmp);
+        let mut files = Self {
+            out,
+            probes,
+            profiles,
+            profile_times,
+            next_profile: resumed.as_ref().map_or(0, |r| r.next_profile),
+            frames,
+            frames_before,
+            vtk,
+            max_u_p2_error: resumed.as_ref().and_then(|r| r.max_u_p2_error),
+            initial_mass: resumed.as_ref().map_or_else(|| run.solver.total_mass(), |r| r.initial_mass),
+        };
+        if resumed.is_none() {
+            files.write_probes(run)?;
+            files.write_frames(run)?;
+        }
+        Ok(files)
     }
-    Ok(solver)
+
+    /// What is due after a step; true when the run is to stop here (at `stop_at`, with a checkpoint).
+    fn after_step(&mut self, run: &mut Run, stop_at: Option<Real>) -> anyhow::Result<bool> {
+        let output = &run.case.output;
+        let dt = run.solver.params.dt;
+        if run.due(output.probe_interval) {
+            self.write_probes(run)?;
+        }
+        while let Some(&t) = self.profile_times.get(self.next_profile) {
+            if self.profiles.is_none() || run.solver.time + 0.5 * dt < t {
+                break;
+            }
+            self.write_profile(run)?;
+            self.next_profile += 1;
+        }
+        let output = &run.case.output;
+        if run.due(output.frame_interval) {
+            self.write_frames(run)?;
+        }
+        let stop = stop_at.is_some_and(|t| run.solver.time + 0.5 * dt >= t) && !run.finished();
+        if stop || output.checkpoint_interval.is_some_and(|i| run.due(i)) {
+            self.write_checkpoint(run)?;
+        }
+        Ok(stop)
+    }
+
+    fn write_probes(&mut self, run: &mut Run) -> anyhow::Result<()> {
+        let row = run.probes();
+        if let (Some(u), Some(r)) = (row.get("u_p2"), row.get("u_p2_ref")) {
+            let e = (u - r).abs() / run.case.physics().velocity_scale;
+            self.max_u_p2_error = Some(self.max_u_p2_error.map_or(e, |m| m.max(e)));
+        }
+        self.probes.row(&row.values.iter().map(|(_, v)| *v).collect::<Vec<_>>())
+    }
+
+    fn write_profile(&mut self, run: &mut Run) -> anyhow::Result<()> {
+        let Some((height, w)) = self.profiles.as_mut() else { return Ok(()) };
+        let t = run.solver.time;
+        if let Some(r) = run.reference.as_mut() {
+            r.advance_to(t);
+        }
+        for [y, u, xy, xx, yy] in probes::channel_profile(&run.solver, *height, 40) {
+            let u_ref = run.reference.as_ref().map_or(Real::NAN, |r| r.u(y, t));
+            w.row(&[t, y, u, xy, xx, yy, u_ref])?;
+        }
+        Ok(())
+    }
+
+    fn write_frames(&mut self, run: &Run) -> anyhow::Result<()> {
+        if let Some(f) = self.frames.as_mut() {
+            f.write(&run.solver)?;
+        }
+        if let Some(v) = self.vtk.as_mut() {
+            v.write(&run.solver, &run.case)?;
+        }
+        Ok(())
+    }
+
+    fn checkpoint_path(&self) -> PathBuf {
+        self.out.join("checkpoint.bin")
+    }
+
+    fn write_checkpoint(&self, run: &Run) -> anyhow::Result<()> {
+        let read =
+            |path: &Path| fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()));
+        let progress = RunProgress {
+            probes_csv: read(&self.out.join("probes.csv"))?,
+            profiles_csv: match self.profiles {
+                Some(_) => Some(read(&self.out.join("profiles.csv"))?),
+                None => None,
+            },
+            next_profile: self.next_profile,
+            max_u_p2_error: self.max_u_p2_error,
+            initial_mass: self.initial_mass,
+            frames_written: self.frames.as_ref().map_or(self.frames_before, |f| f.written()),
+            vtk_series: self.vtk.as_ref().map_or_else(Vec::new, |v| v.series().to_vec()),
+            reference: run.reference.as_ref().and_then(Reference::saved),
+        };
+        Checkpoint::new(&run.case, &run.solver, progress)?.write(&self.checkpoint_path())
+    }
 }

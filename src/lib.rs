@@ -1,7 +1,8 @@
 //! ptt-sph: viscoelastic Phan-Thien–Tanner fluids with weakly compressible SPH.
 //!
 //! Data path: case file → [`case`] (validated physical parameters) → [`scenario`] (initial
-//! particles) → [`sph`] (the solver) → [`analysis`] (probes, analytical solutions).
+//! particles) → [`sph`] (the solver) → [`analysis`] (probes, analytical solutions); [`run`]
+//! advances a solver to its end time for every consumer (headless files, the explorer, bench, soak).
 
 pub mod analysis;
 pub mod bench;
@@ -11,6 +12,7 @@ pub mod checkpoint;
 pub mod figures;
 pub mod headless;
 pub mod render;
+pub mod run;
 pub mod scenario;
 pub mod sph;
 pub mod team;

@@ -4,7 +4,7 @@
 use ptt_sph::analysis::analytical::{Channel, LineReference};
 use ptt_sph::analysis::probes::{Reference, channel_probes};
 use ptt_sph::case::Case;
-use ptt_sph::headless::simulate;
+use ptt_sph::run::simulate;
 use ptt_sph::sph::{Real, Solver};
 use std::path::Path;
 

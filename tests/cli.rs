@@ -338,7 +338,7 @@ fn vtk_files_read_back_with_vtk_match_the_state() {
         &sets.iter().map(|s| s.to_string()).collect::<Vec<_>>(),
     )
     .unwrap();
-    let solver = ptt_sph::headless::simulate(&case, |_| {}).unwrap();
+    let solver = ptt_sph::run::simulate(&case, |_| {}).unwrap();
     let pvd = std::fs::read_to_string(out.join("particles.pvd")).unwrap();
     let last =
         pvd.lines().filter_map(|l| l.split("file=\"").nth(1)).next_back().unwrap().trim_end_matches("\"/>");

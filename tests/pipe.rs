@@ -5,7 +5,7 @@
 use ptt_sph::analysis::pipe::Pipe;
 use ptt_sph::analysis::probes::{Reference, pipe_probes};
 use ptt_sph::case::Case;
-use ptt_sph::headless::simulate;
+use ptt_sph::run::simulate;
 use ptt_sph::sph::{Real, Rheology, Solver};
 use std::path::Path;
 

@@ -4,7 +4,7 @@
 
 use ptt_sph::analysis::probes::drop_probes;
 use ptt_sph::case::Case;
-use ptt_sph::headless::simulate;
+use ptt_sph::run::simulate;
 use ptt_sph::sph::Real;
 use std::path::Path;
 

@@ -2,9 +2,10 @@
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable as _};
+use ptt_sph::analysis::probes;
 use ptt_sph::case::Case;
-use ptt_sph::headless::simulate;
 use ptt_sph::render::{FrameSettings, Snapshot, render};
+use ptt_sph::run::simulate;
 use ptt_sph::ui::app::{Explorer, MAX_RUNS, MAX_SAMPLES};
 use ptt_sph::ui::worker::{self, Command, Event, Frame, RunStatus};
 use std::path::Path;
@@ -22,7 +23,7 @@ fn fixed_frame() -> (Case, Frame) {
     let mut samples = vec![];
     let solver = simulate(&case, |s| {
         if s.step % 20 == 0 {
-            samples.push(worker::sample(&case, s, None));
+            samples.push(worker::sample(&case, s.time, &probes::probes(&case, s, None)));
         }
     })
     .expect("stable");

@@ -2,8 +2,9 @@
 //! symmetry that a long relaxation study would otherwise meet without warning.
 
 use crate::case::Case;
-use crate::scenario;
-use crate::sph::Real;
+use crate::run::{Advanced, Run};
+use crate::sph::{Real, Solver};
+use std::ops::ControlFlow;
 
 /// One soak report of the seed channel.
 pub struct SoakReport {
@@ -30,36 +31,45 @@ pub fn soak(
 ) -> anyhow::Result<()> {
     let sets = [overrides, &["time.end=1e9".to_string()]].concat();
     let case = Case::builtin("poiseuille_ptt", &sets)?;
-    let mut solver = scenario::build(&case);
     let height = match case.geometry() {
         crate::case::Geometry::Channel(c) => c.height,
         _ => anyhow::bail!("the soak case must be a channel"),
     };
-    let m0 = solver.total_mass();
-    let rho0 = solver.params.eos.rho0;
-    for _ in 0..steps {
-        solver.advance()?;
-        if solver.step.is_multiple_of(every.max(1)) || solver.step == steps {
-            let profile = crate::analysis::probes::channel_profile(&solver, height, 40);
-            let n = profile.len();
-            let tau_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[2].abs())).max(1e-300);
-            let u_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[1].abs())).max(1e-300);
-            let (mut ta, mut ua) = (0.0, 0.0);
-            for k in 0..n {
-                ta = Real::max(ta, (profile[k][2] + profile[n - 1 - k][2]).abs() / tau_max);
-                ua = Real::max(ua, (profile[k][1] - profile[n - 1 - k][1]).abs() / u_max);
-            }
-            let s = &solver.state;
-            report(&SoakReport {
-                step: solver.step,
-                time: solver.time,
-                mass_change: solver.total_mass() / m0 - 1.0,
-                mean_density_drift: s.rho.iter().sum::<Real>() / (s.len() as Real * rho0) - 1.0,
-                tau_antisymmetry: ta,
-                u_asymmetry: ua,
-                max_v: s.v.iter().fold(0.0, |a: Real, v| a.max(v.y.abs())),
-            });
+    let mut run = Run::new(case);
+    let m0 = run.solver.total_mass();
+    let rho0 = run.solver.params.eos.rho0;
+    let interval = every.max(1) as Real * run.solver.params.dt;
+    let ended = run.advance(steps, |r| {
+        if r.due(interval) || r.solver.step == steps {
+            report(&drift(&r.solver, height, m0, rho0));
         }
+        ControlFlow::<()>::Continue(())
+    });
+    if let Advanced::Diverged(d) = ended {
+        return Err((*d).into());
     }
     Ok(())
+}
+
+/// The soak's figures of the channel's state.
+fn drift(solver: &Solver, height: Real, m0: Real, rho0: Real) -> SoakReport {
+    let profile = crate::analysis::probes::channel_profile(solver, height, 40);
+    let n = profile.len();
+    let tau_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[2].abs())).max(1e-300);
+    let u_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[1].abs())).max(1e-300);
+    let (mut ta, mut ua) = (0.0, 0.0);
+    for k in 0..n {
+        ta = Real::max(ta, (profile[k][2] + profile[n - 1 - k][2]).abs() / tau_max);
+        ua = Real::max(ua, (profile[k][1] - profile[n - 1 - k][1]).abs() / u_max);
+    }
+    let s = &solver.state;
+    SoakReport {
+        step: solver.step,
+        time: solver.time,
+        mass_change: solver.total_mass() / m0 - 1.0,
+        mean_density_drift: s.rho.iter().sum::<Real>() / (s.len() as Real * rho0) - 1.0,
+        tau_antisymmetry: ta,
+        u_asymmetry: ua,
+        max_v: s.v.iter().fold(0.0, |a: Real, v| a.max(v.y.abs())),
+    }
 }

@@ -2,12 +2,13 @@
 //! The UI talks to it only through [`Command`]s; it never waits for the UI (frames are offered
 //! with `try_send`, and probe samples that could not be delivered travel with the next frame).
 
-use crate::analysis::probes::{self, Reference};
+use crate::analysis::probes::{ProbeRow, Reference};
 use crate::case::{ArtificialStressSpec, Case, Geometry, ModelName};
 use crate::checkpoint::{Checkpoint, CheckpointError, RunProgress};
 use crate::render::Snapshot;
-use crate::scenario;
-use crate::sph::{Real, Solver};
+use crate::run::{Advanced, Run};
+use crate::sph::Real;
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
@@ -135,18 +136,17 @@ pub struct RunStatus {
     pub stages: Vec<(&'static str, Real)>,
 }
 
-/// Probe sample of the current state.
-pub fn sample(case: &Case, solver: &Solver, reference: Option<&Reference>) -> Sample {
-    let row = probes::probes(case, solver, reference);
+/// The plots' sample of a probe row taken at time `t`.
+pub fn sample(case: &Case, t: Real, row: &ProbeRow) -> Sample {
     match case.geometry() {
         Geometry::Drop(_) => Sample {
-            t: solver.time,
+            t,
             width: row.get("width").unwrap_or_default(),
             velocity: row.get("vy").unwrap_or_default(),
             ..Sample::default()
         },
         Geometry::Channel(_) | Geometry::Pipe(_) => Sample {
-            t: solver.time,
+            t,
             width: 0.0,
             velocity: row.get("u_p2").unwrap_or_default(),
             velocity_ref: row.get("u_p2_ref"),
@@ -156,37 +156,21 @@ pub fn sample(case: &Case, solver: &Solver, reference: Option<&Reference>) -> Sa
     }
 }
 
-struct Run {
-    case: Case,
-    solver: Solver,
-    reference: Option<Reference>,
-    next_sample: Real,
+/// A run continued from a checkpoint file.
+fn resumed(path: &Path) -> Result<Run, CheckpointError> {
+    let checkpoint = Checkpoint::read(path)?;
+    let case = checkpoint.case(path)?;
+    Ok(Run::resumed(case, checkpoint).0)
 }
 
-impl Run {
-    fn new(case: Case) -> Self {
-        let solver = scenario::build(&case);
-        let reference = Reference::for_case(&case);
-        Self { case, solver, reference, next_sample: 0.0 }
-    }
-
-    /// A run continued from a checkpoint file.
-    fn resumed(path: &Path) -> Result<Self, CheckpointError> {
-        let checkpoint = Checkpoint::read(path)?;
-        let case = checkpoint.case(path)?;
-        let (solver, reference, _) = checkpoint.resume(&case);
-        Ok(Self { next_sample: solver.time, case, solver, reference })
-    }
-
-    /// Writes the state as a checkpoint (no files of a headless run travel with it).
-    fn save(&self, path: &Path) -> anyhow::Result<()> {
-        let run = RunProgress {
-            initial_mass: self.solver.total_mass(),
-            reference: self.reference.as_ref().and_then(Reference::saved),
-            ..RunProgress::default()
-        };
-        Checkpoint::new(&self.case, &self.solver, run)?.write(path)
-    }
+/// Writes the run's state as a checkpoint (no files of a headless run travel with it).
+fn save(run: &Run, path: &Path) -> anyhow::Result<()> {
+    let progress = RunProgress {
+        initial_mass: run.solver.total_mass(),
+        reference: run.reference.as_ref().and_then(Reference::saved),
+        ..RunProgress::default()
+    };
+    Checkpoint::new(&run.case, &run.solver, progress)?.write(path)
 }
 
 /// The solver thread's loop; returns when the UI side hangs up. It runs on a worker of the rayon
@@ -244,9 +228,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                 Command::SetModel(change) => match change.apply_to(&current) {
                     Ok(case) if fresh.is_some() => fresh = Some(case),
                     Ok(case) => {
-                        run.solver.params = scenario::retuned(&run.solver.params, &case);
-                        run.reference = Reference::for_case(&case);
-                        run.case = case;
+                        run.retune(case);
                         events.push(Event::Applied(run.solver.time));
                     }
                     Err(e) => events.push(Event::Refused(e.to_string())),
@@ -271,7 +253,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                         Err(e) => events.push(Event::Refused(e.to_string())),
                     }
                 }
-                Command::SaveState(path) => events.push(match run.save(&path) {
+                Command::SaveState(path) => events.push(match save(&run, &path) {
                     Ok(()) => Event::Done(format!(
                         "saved the state at t = {:.5} s to {}",
                         run.solver.time,
@@ -279,7 +261,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                     )),
                     Err(e) => Event::Refused(format!("{e:#}")),
                 }),
-                Command::LoadState(path) => match Run::resumed(&path) {
+                Command::LoadState(path) => match resumed(&path) {
                     Ok(r) => {
                         run = r;
                         fresh = None;
@@ -307,24 +289,18 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
         } else {
             steps_per_frame
         };
-        if steps > 0 && run.solver.time < run.case.time.end {
+        if steps > 0 && !run.finished() {
             let started = Instant::now();
-            for _ in 0..steps {
-                if let Err(d) = run.solver.advance() {
-                    diverged = true;
-                    events.push(Event::Diverged(d.to_string()));
-                    break;
+            let ended = run.advance(u64::from(steps), |r| {
+                if r.due(r.case.output.probe_interval) {
+                    let row = r.probes();
+                    pending.push(sample(&r.case, r.solver.time, &row));
                 }
-                if run.solver.time + 1e-12 >= run.next_sample {
-                    if let Some(r) = run.reference.as_mut() {
-                        r.advance_to(run.solver.time);
-                    }
-                    pending.push(sample(&run.case, &run.solver, run.reference.as_ref()));
-                    run.next_sample = run.solver.time + run.case.output.probe_interval;
-                }
-                if run.solver.time >= run.case.time.end {
-                    break;
-                }
+                ControlFlow::<()>::Continue(())
+            });
+            if let Advanced::Diverged(d) = ended {
+                diverged = true;
+                events.push(Event::Diverged(d.to_string()));
             }
             rate = steps as Real / started.elapsed().as_secs_f64().max(1e-9);
             publish_now = true;
@@ -408,7 +384,7 @@ fn status(run: &Run, paused: bool, diverged: bool, rate: Real) -> RunStatus {
         steps_per_s: rate,
         paused,
         diverged,
-        finished: s.time >= run.case.time.end,
+        finished: run.finished(),
         mach: s.indicators().max_speed / s.params.eos.c,
         stages: s
             .timings
