@@ -349,7 +349,8 @@ mod tests {
         let bench = CASES.iter().find(|c| c.name == "drop-ptt").unwrap();
         let at_impact = Case::builtin(bench.file, &[]).unwrap();
         let full = Case::builtin("drop_ptt", &[]).unwrap();
-        let (d0, d1) = (full.drop.clone().unwrap(), at_impact.drop.clone().unwrap());
+        let (d0, d1) =
+            (full.geometry.as_drop().cloned().unwrap(), at_impact.geometry.as_drop().cloned().unwrap());
         let g = d0.gravity.abs();
         // Time of the free fall from the release height to the bench's start, and the speed there.
         let (v0, fall) = (-d0.velocity[1], d0.centre[1] - d1.centre[1]);
@@ -369,7 +370,7 @@ mod tests {
         let mut same = full.clone();
         same.name.clone_from(&at_impact.name);
         same.description.clone_from(&at_impact.description);
-        same.drop = Some(d1);
+        same.geometry = crate::case::Geometry::Drop(d1);
         (same.model.re, same.model.we) = (at_impact.model.re, at_impact.model.we);
         same.fluid.sound_speed = at_impact.fluid.sound_speed;
         same.time.end = at_impact.time.end;

@@ -379,31 +379,107 @@ impl Default for GuardSpec {
     }
 }
 
-/// A whole case file.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A whole case, parsed and validated: what a case file says, with its one geometry.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(into = "CaseFile")]
 pub struct Case {
     /// Short name; names the default output folder.
     pub name: String,
-    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub description: String,
     pub model: Model,
     pub fluid: Fluid,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub channel: Option<ChannelGeometry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub drop: Option<DropGeometry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pipe: Option<PipeGeometry>,
+    pub geometry: Geometry,
     pub discretisation: Discretisation,
-    #[serde(default = "no_artificial_stress")]
     pub artificial_stress: ArtificialStressSpec,
-    #[serde(default)]
     pub walls: Walls,
     pub time: Time,
     pub output: Output,
-    #[serde(default)]
     pub guard: GuardSpec,
+}
+
+/// A case file as written: its geometry is one of three optional tables.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CaseFile {
+    name: String,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    description: String,
+    model: Model,
+    fluid: Fluid,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    channel: Option<ChannelGeometry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    drop: Option<DropGeometry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pipe: Option<PipeGeometry>,
+    discretisation: Discretisation,
+    #[serde(default = "no_artificial_stress")]
+    artificial_stress: ArtificialStressSpec,
+    #[serde(default)]
+    walls: Walls,
+    time: Time,
+    output: Output,
+    #[serde(default)]
+    guard: GuardSpec,
+}
+
+impl TryFrom<CaseFile> for Case {
+    type Error = CaseError;
+
+    fn try_from(f: CaseFile) -> Result<Self, CaseError> {
+        let geometry = match (f.channel, f.drop, f.pipe) {
+            (Some(c), None, None) => Geometry::Channel(c),
+            (None, Some(d), None) => Geometry::Drop(d),
+            (None, None, Some(p)) => Geometry::Pipe(p),
+            (None, None, None) => {
+                return Err(invalid(
+                    "channel",
+                    "missing",
+                    "a case needs a [channel], [drop] or [pipe] table",
+                ));
+            }
+            _ => return Err(invalid("channel", "several geometry tables", "a case has one geometry table")),
+        };
+        Ok(Self {
+            name: f.name,
+            description: f.description,
+            model: f.model,
+            fluid: f.fluid,
+            geometry,
+            discretisation: f.discretisation,
+            artificial_stress: f.artificial_stress,
+            walls: f.walls,
+            time: f.time,
+            output: f.output,
+            guard: f.guard,
+        })
+    }
+}
+
+impl From<Case> for CaseFile {
+    fn from(c: Case) -> Self {
+        let (mut channel, mut drop, mut pipe) = (None, None, None);
+        match c.geometry {
+            Geometry::Channel(g) => channel = Some(g),
+            Geometry::Drop(g) => drop = Some(g),
+            Geometry::Pipe(g) => pipe = Some(g),
+        }
+        Self {
+            name: c.name,
+            description: c.description,
+            model: c.model,
+            fluid: c.fluid,
+            channel,
+            drop,
+            pipe,
+            discretisation: c.discretisation,
+            artificial_stress: c.artificial_stress,
+            walls: c.walls,
+            time: c.time,
+            output: c.output,
+            guard: c.guard,
+        }
+    }
 }
 
 fn no_artificial_stress() -> ArtificialStressSpec {
@@ -414,12 +490,22 @@ fn no_artificial_stress() -> ArtificialStressSpec {
     }
 }
 
-/// The flow geometry of a validated case.
+/// The flow geometry of a case: the one of its `[channel]`, `[drop]` or `[pipe]` tables.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Geometry {
     Channel(ChannelGeometry),
     Drop(DropGeometry),
     Pipe(PipeGeometry),
+}
+
+impl Geometry {
+    pub fn as_drop(&self) -> Option<&DropGeometry> {
+        if let Geometry::Drop(d) = self { Some(d) } else { None }
+    }
+
+    pub fn as_drop_mut(&mut self) -> Option<&mut DropGeometry> {
+        if let Geometry::Drop(d) = self { Some(d) } else { None }
+    }
 }
 
 /// Physical values derived from the dimensionless groups.
@@ -524,21 +610,22 @@ impl Case {
         }
         // The file alone first, so that its errors keep its line numbers; then each override in
         // turn, so that an error an override brings in names that override.
-        let mut case: Case = toml::from_str(&doc.to_string()).map_err(|e| parse_err(e.to_string()))?;
+        let mut file: CaseFile = toml::from_str(&doc.to_string()).map_err(|e| parse_err(e.to_string()))?;
         for o in overrides {
             apply_override(&mut doc, o)?;
-            case = toml::from_str(&doc.to_string()).map_err(|e| CaseError::Override {
+            file = toml::from_str(&doc.to_string()).map_err(|e| CaseError::Override {
                 set: o.trim().to_string(),
                 message: e.message().to_string(),
             })?;
         }
+        let case = Case::try_from(file)?;
         case.validate()?;
         Ok(case)
     }
 
     /// About how many fluid particles the case has: the fluid's area over r₀².
     pub fn fluid_particles(&self) -> Real {
-        let area = match self.geometry() {
+        let area = match &self.geometry {
             Geometry::Channel(c) => c.length * c.height,
             Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => {
                 std::f64::consts::PI * 0.125 * d.diameter * d.diameter
@@ -584,18 +671,6 @@ impl Case {
         toml::to_string(self)
     }
 
-    pub fn geometry(&self) -> Geometry {
-        match (&self.channel, &self.drop, &self.pipe) {
-            (Some(c), _, _) => Geometry::Channel(c.clone()),
-            (None, Some(d), _) => Geometry::Drop(d.clone()),
-            (None, None, Some(p)) => Geometry::Pipe(p.clone()),
-            // validate() guarantees exactly one; keep a channel-shaped fallback total.
-            (None, None, None) => {
-                Geometry::Channel(ChannelGeometry { length: 1.0, height: 1.0, body_force: 0.0 })
-            }
-        }
-    }
-
     pub fn constitutive(&self) -> Constitutive {
         self.model.constitutive.into()
     }
@@ -618,7 +693,7 @@ impl Case {
     pub fn physics(&self) -> Physics {
         let m = &self.model;
         let rho = self.fluid.density;
-        let (u, l, eta, force, v_max, p_b_default) = match self.geometry() {
+        let (u, l, eta, force, v_max, p_b_default) = match &self.geometry {
             Geometry::Channel(c) => {
                 // Re = ρUL/η with U = ρFL²/(8η) (the steady Newtonian centreline velocity):
                 // η = √(ρ²FL³/(8Re)).
@@ -697,119 +772,24 @@ impl Case {
         self.time.dt.unwrap_or_else(|| self.time_step_limits().min())
     }
 
-    /// Checks every value against its accepted range.
+    /// Checks every value against its accepted range: each table its own, then what depends on
+    /// several (the resolution against the geometry, the time step, the particle count).
     pub fn validate(&self) -> Result<(), CaseError> {
-        let positive = |key: &str, v: Real| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(invalid(key, v, "must be a finite number > 0"))
+        if self.name.is_empty() || self.name.contains(['/', '\\']) {
+            return Err(invalid("name", &self.name, "must be a non-empty name without path separators"));
+        }
+        self.model.validate()?;
+        self.fluid.validate()?;
+        self.discretisation.validate()?;
+        let (r0, support) = (self.discretisation.spacing, self.discretisation.support());
+        match &self.geometry {
+            Geometry::Channel(c) => {
+                periodic_box("channel", ("height", c.height), c.length, c.body_force, r0, support)?
             }
-        };
-        let m = &self.model;
-        if !(m.epsilon.is_finite() && m.epsilon >= 0.0) {
-            return Err(invalid("model.epsilon", m.epsilon, "must be ≥ 0"));
-        }
-        positive("model.we", m.we)?;
-        positive("model.re", m.re)?;
-        if !(0.0..=1.0).contains(&m.beta) {
-            return Err(invalid("model.beta", m.beta, "must lie in [0, 1]"));
-        }
-        if m.beta == 0.0 && self.constitutive() != Constitutive::Newtonian {
-            return Err(invalid(
-                "model.beta",
-                m.beta,
-                "must be > 0: the solver needs a solvent viscosity (η_s = βη)",
-            ));
-        }
-        positive("fluid.density", self.fluid.density)?;
-        if let Some(c) = self.fluid.sound_speed {
-            positive("fluid.sound_speed", c)?;
-        }
-        if let Some(pb) = self.fluid.background_pressure
-            && !(pb.is_finite() && pb >= 0.0)
-        {
-            return Err(invalid("fluid.background_pressure", pb, "must be ≥ 0 (units of c²ρ₀)"));
-        }
-        if let Some(alpha) = self.fluid.artificial_viscosity
-            && !(alpha.is_finite() && alpha >= 0.0)
-        {
-            return Err(invalid("fluid.artificial_viscosity", alpha, "must be ≥ 0"));
-        }
-        let r0 = self.discretisation.spacing;
-        positive("discretisation.spacing", r0)?;
-        let hr = self.discretisation.h_over_spacing;
-        if !(0.5..=2.0).contains(&hr) {
-            return Err(invalid("discretisation.h_over_spacing", hr, "must lie in [0.5, 2]"));
-        }
-        let support = Quintic::SUPPORT * hr * r0;
-        let tables = [self.channel.is_some(), self.drop.is_some(), self.pipe.is_some()];
-        match tables.iter().filter(|t| **t).count() {
-            0 => {
-                return Err(invalid(
-                    "channel",
-                    "missing",
-                    "a case needs a [channel], [drop] or [pipe] table",
-                ));
+            Geometry::Pipe(p) => {
+                periodic_box("pipe", ("radius", p.radius), p.length, p.body_force, r0, support)?
             }
-            1 => {}
-            _ => return Err(invalid("channel", "several geometry tables", "a case has one geometry table")),
-        }
-        if let Some(p) = &self.pipe {
-            periodic_box("pipe", ("radius", p.radius), p.length, p.body_force, r0, support)?;
-        }
-        match (&self.channel, &self.drop) {
-            (Some(_), Some(_)) | (None, None) => {}
-            (Some(c), None) => {
-                periodic_box("channel", ("height", c.height), c.length, c.body_force, r0, support)?;
-            }
-            (None, Some(d)) => {
-                positive("drop.diameter", d.diameter)?;
-                positive("drop.plate_half_width", d.plate_half_width)?;
-                if !d.gravity.is_finite() {
-                    return Err(invalid("drop.gravity", d.gravity, "must be finite"));
-                }
-                let speed = (d.velocity[0].powi(2) + d.velocity[1].powi(2)).sqrt();
-                if !(speed.is_finite() && speed > 0.0) {
-                    return Err(invalid(
-                        "drop.velocity",
-                        format!("{:?}", d.velocity),
-                        "must be non-zero: |V| is the velocity scale of Re and We",
-                    ));
-                }
-                if d.diameter < 8.0 * r0 {
-                    return Err(invalid(
-                        "discretisation.spacing",
-                        r0,
-                        format!("too coarse: the drop diameter {} needs at least 8 spacings", d.diameter),
-                    ));
-                }
-                let radius = 0.5 * d.diameter;
-                if d.centre[1] - radius < r0 {
-                    return Err(invalid(
-                        "drop.centre",
-                        format!("{:?}", d.centre),
-                        "the drop must start above the plate (centre y − D/2 ≥ r0)",
-                    ));
-                }
-                if d.symmetry == Symmetry::Axisymmetric && (d.centre[0] != 0.0 || d.velocity[0] != 0.0) {
-                    return Err(invalid(
-                        "drop.symmetry",
-                        d.symmetry,
-                        format!(
-                            "an axisymmetric drop lies on the axis x = 0: centre and velocity need x = 0 (they are {:?}, {:?})",
-                            d.centre, d.velocity
-                        ),
-                    ));
-                }
-                if d.centre[0].abs() + radius > d.plate_half_width {
-                    return Err(invalid(
-                        "drop.centre",
-                        format!("{:?}", d.centre),
-                        format!("the drop does not fit over the plate |x| ≤ {}", d.plate_half_width),
-                    ));
-                }
-            }
+            Geometry::Drop(d) => d.validate(r0)?,
         }
         let particles = self.fluid_particles();
         if !particles.is_finite() || particles > MAX_PARTICLES {
@@ -819,42 +799,170 @@ impl Case {
                 format!("too fine: about {particles:.3e} particles (the limit is {MAX_PARTICLES:.0e})"),
             ));
         }
-        let a = &self.artificial_stress;
-        if !(a.coefficient.is_finite() && a.coefficient >= 0.0) {
-            return Err(invalid("artificial_stress.coefficient", a.coefficient, "must be ≥ 0"));
-        }
-        positive("time.end", self.time.end)?;
-        if let Some(dt) = self.time.dt {
-            positive("time.dt", dt)?;
-            if dt > self.time.end {
-                return Err(invalid("time.dt", dt, "must not exceed time.end"));
-            }
-        }
-        positive("output.probe_interval", self.output.probe_interval)?;
-        positive("output.frame_interval", self.output.frame_interval)?;
-        if let Some(t) = self.output.checkpoint_interval {
-            positive("output.checkpoint_interval", t)?;
-        }
-        for &t in &self.output.profile_times {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(invalid("output.profile_times", t, "times must be ≥ 0"));
-            }
-        }
-        positive("guard.max_density_deviation", self.guard.max_density_deviation)?;
-        if !(self.guard.min_pair_distance >= 0.0 && self.guard.min_pair_distance < 1.0) {
-            return Err(invalid(
-                "guard.min_pair_distance",
-                self.guard.min_pair_distance,
-                "must lie in [0, 1)",
-            ));
-        }
+        self.artificial_stress.validate()?;
+        self.time.validate()?;
+        self.output.validate()?;
+        self.guard.validate()?;
         let dt = self.dt();
         if !(dt.is_finite() && dt > 0.0) {
             let key = if self.time.dt.is_some() { "time.dt" } else { "discretisation.spacing" };
             return Err(invalid(key, dt, "gives no usable time step (the stability limits underflow)"));
         }
-        if self.name.is_empty() || self.name.contains(['/', '\\']) {
-            return Err(invalid("name", &self.name, "must be a non-empty name without path separators"));
+        Ok(())
+    }
+}
+
+fn positive(key: &str, v: Real) -> Result<(), CaseError> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(key, v, "must be a finite number > 0")) }
+}
+
+fn non_negative(key: &str, v: Real, reason: &str) -> Result<(), CaseError> {
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(key, v, reason)) }
+}
+
+impl Model {
+    fn validate(&self) -> Result<(), CaseError> {
+        non_negative("model.epsilon", self.epsilon, "must be ≥ 0")?;
+        positive("model.we", self.we)?;
+        positive("model.re", self.re)?;
+        if !(0.0..=1.0).contains(&self.beta) {
+            return Err(invalid("model.beta", self.beta, "must lie in [0, 1]"));
+        }
+        if self.beta == 0.0 && self.constitutive != ModelName::Newtonian {
+            return Err(invalid(
+                "model.beta",
+                self.beta,
+                "must be > 0: the solver needs a solvent viscosity (η_s = βη)",
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Fluid {
+    fn validate(&self) -> Result<(), CaseError> {
+        positive("fluid.density", self.density)?;
+        if let Some(c) = self.sound_speed {
+            positive("fluid.sound_speed", c)?;
+        }
+        if let Some(pb) = self.background_pressure {
+            non_negative("fluid.background_pressure", pb, "must be ≥ 0 (units of c²ρ₀)")?;
+        }
+        if let Some(alpha) = self.artificial_viscosity {
+            non_negative("fluid.artificial_viscosity", alpha, "must be ≥ 0")?;
+        }
+        Ok(())
+    }
+}
+
+impl Discretisation {
+    fn validate(&self) -> Result<(), CaseError> {
+        positive("discretisation.spacing", self.spacing)?;
+        if !(0.5..=2.0).contains(&self.h_over_spacing) {
+            return Err(invalid(
+                "discretisation.h_over_spacing",
+                self.h_over_spacing,
+                "must lie in [0.5, 2]",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The kernel's reach 3h [m].
+    fn support(&self) -> Real {
+        Quintic::SUPPORT * self.h_over_spacing * self.spacing
+    }
+}
+
+impl DropGeometry {
+    fn validate(&self, r0: Real) -> Result<(), CaseError> {
+        positive("drop.diameter", self.diameter)?;
+        positive("drop.plate_half_width", self.plate_half_width)?;
+        if !self.gravity.is_finite() {
+            return Err(invalid("drop.gravity", self.gravity, "must be finite"));
+        }
+        let speed = (self.velocity[0].powi(2) + self.velocity[1].powi(2)).sqrt();
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(invalid(
+                "drop.velocity",
+                format!("{:?}", self.velocity),
+                "must be non-zero: |V| is the velocity scale of Re and We",
+            ));
+        }
+        if self.diameter < 8.0 * r0 {
+            return Err(invalid(
+                "discretisation.spacing",
+                r0,
+                format!("too coarse: the drop diameter {} needs at least 8 spacings", self.diameter),
+            ));
+        }
+        let radius = 0.5 * self.diameter;
+        if self.centre[1] - radius < r0 {
+            return Err(invalid(
+                "drop.centre",
+                format!("{:?}", self.centre),
+                "the drop must start above the plate (centre y − D/2 ≥ r0)",
+            ));
+        }
+        if self.symmetry == Symmetry::Axisymmetric && (self.centre[0] != 0.0 || self.velocity[0] != 0.0) {
+            return Err(invalid(
+                "drop.symmetry",
+                self.symmetry,
+                format!(
+                    "an axisymmetric drop lies on the axis x = 0: centre and velocity need x = 0 (they are {:?}, {:?})",
+                    self.centre, self.velocity
+                ),
+            ));
+        }
+        if self.centre[0].abs() + radius > self.plate_half_width {
+            return Err(invalid(
+                "drop.centre",
+                format!("{:?}", self.centre),
+                format!("the drop does not fit over the plate |x| ≤ {}", self.plate_half_width),
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl ArtificialStressSpec {
+    fn validate(&self) -> Result<(), CaseError> {
+        non_negative("artificial_stress.coefficient", self.coefficient, "must be ≥ 0")
+    }
+}
+
+impl Time {
+    fn validate(&self) -> Result<(), CaseError> {
+        positive("time.end", self.end)?;
+        if let Some(dt) = self.dt {
+            positive("time.dt", dt)?;
+            if dt > self.end {
+                return Err(invalid("time.dt", dt, "must not exceed time.end"));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Output {
+    fn validate(&self) -> Result<(), CaseError> {
+        positive("output.probe_interval", self.probe_interval)?;
+        positive("output.frame_interval", self.frame_interval)?;
+        if let Some(t) = self.checkpoint_interval {
+            positive("output.checkpoint_interval", t)?;
+        }
+        for &t in &self.profile_times {
+            non_negative("output.profile_times", t, "times must be ≥ 0")?;
+        }
+        Ok(())
+    }
+}
+
+impl GuardSpec {
+    fn validate(&self) -> Result<(), CaseError> {
+        positive("guard.max_density_deviation", self.max_density_deviation)?;
+        if !(self.min_pair_distance >= 0.0 && self.min_pair_distance < 1.0) {
+            return Err(invalid("guard.min_pair_distance", self.min_pair_distance, "must lie in [0, 1)"));
         }
         Ok(())
     }
@@ -871,13 +979,10 @@ fn periodic_box(
     r0: Real,
     support: Real,
 ) -> Result<(), CaseError> {
-    let positive = |key: String, v: Real| {
-        if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(&key, v, "must be a finite number > 0")) }
-    };
     let (across_name, across) = across;
-    positive(format!("{table}.{across_name}"), across)?;
-    positive(format!("{table}.length"), length)?;
-    positive(format!("{table}.body_force"), body_force)?;
+    positive(&format!("{table}.{across_name}"), across)?;
+    positive(&format!("{table}.length"), length)?;
+    positive(&format!("{table}.body_force"), body_force)?;
     if across / r0 < 8.0 - 1e-9 {
         return Err(invalid(
             "discretisation.spacing",

@@ -197,7 +197,7 @@ pub enum SweepError {
 
 /// The quantity a sweep plot shows for a case.
 fn main_quantity(case: &Case) -> (&'static str, &'static str) {
-    match case.geometry() {
+    match &case.geometry {
         Geometry::Drop(_) => ("width", "drop width [m]"),
         Geometry::Channel(_) => ("u_p2", "u at point 2 [m/s]"),
         Geometry::Pipe(_) => ("u_p2", "u on the axis [m/s]"),

@@ -351,7 +351,7 @@ impl Files {
                 CsvWriter::create(&probes_path, &header)?
             }
         };
-        let height = match case.geometry() {
+        let height = match &case.geometry {
             Geometry::Channel(c) => Some(c.height),
             Geometry::Pipe(p) => Some(p.radius),
             Geometry::Drop(_) => None,

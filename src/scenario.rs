@@ -25,7 +25,7 @@ fn setup(case: &Case) -> (Params, FluidState) {
     // Axisymmetric runs: each particle's area in the meridian plane, for its ring mass.
     let mut areas: Option<Vec<Real>> = None;
     let mut axisymmetry = None;
-    let (x, v, walls, periodic, domain) = match case.geometry() {
+    let (x, v, walls, periodic, domain) = match &case.geometry {
         Geometry::Channel(c) => {
             // Fluid on the lattice ((i + ½)r₀, j r₀), j = 1 … n−1; the walls' dummy rows at j = 0
             // and j = n complete the lattice, and the mirrors continue it beyond the walls.

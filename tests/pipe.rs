@@ -23,7 +23,7 @@ fn exact(c: &Case) -> Pipe {
 /// The pipe problem of any case (for the PTT steady state).
 fn pipe_of(c: &Case) -> Pipe {
     let p = c.physics();
-    let g = c.pipe.clone().expect("a pipe case");
+    let ptt_sph::case::Geometry::Pipe(g) = c.geometry.clone() else { panic!("a pipe case") };
     let rheology = Rheology {
         model: c.constitutive(),
         eta_s: p.eta_s,

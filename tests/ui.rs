@@ -184,8 +184,8 @@ fn the_symmetry_switch_loads_the_same_drop_as_a_round_one() {
     let sent: Vec<Command> = commands.try_iter().collect();
     let Some(Command::LoadCase(round)) = sent.last() else { panic!("no case loaded: {sent:?}") };
     let (mut planar, _) = fixed_frame();
-    assert_eq!(round.drop.as_ref().map(|d| d.symmetry), Some(ptt_sph::case::Symmetry::Axisymmetric));
-    if let Some(d) = planar.drop.as_mut() {
+    assert_eq!(round.geometry.as_drop().map(|d| d.symmetry), Some(ptt_sph::case::Symmetry::Axisymmetric));
+    if let Some(d) = planar.geometry.as_drop_mut() {
         d.symmetry = ptt_sph::case::Symmetry::Axisymmetric;
     }
     assert_eq!(**round, planar, "only the symmetry may change");

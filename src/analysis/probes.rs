@@ -73,7 +73,7 @@ impl Reference {
             epsilon: p.epsilon,
         };
         let g =
-            match case.geometry() {
+            match &case.geometry {
                 Geometry::Channel(g) => g,
                 // No exact transient exists for PTT in a pipe: the cylindrical method of lines.
                 Geometry::Pipe(g) => {
@@ -290,7 +290,7 @@ fn push_indicators(solver: &Solver, values: &mut Vec<(&'static str, Real)>) {
 
 /// The probes of whichever geometry the case has.
 pub fn probes(case: &Case, solver: &Solver, reference: Option<&Reference>) -> ProbeRow {
-    match case.geometry() {
+    match &case.geometry {
         Geometry::Channel(c) => channel_probes(solver, c.height, reference),
         Geometry::Pipe(p) => pipe_probes(solver, p.radius, reference),
         Geometry::Drop(_) => drop_probes(solver),

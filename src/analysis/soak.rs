@@ -31,7 +31,7 @@ pub fn soak(
 ) -> anyhow::Result<()> {
     let sets = [overrides, &["time.end=1e9".to_string()]].concat();
     let case = Case::builtin("poiseuille_ptt", &sets)?;
-    let height = match case.geometry() {
+    let height = match &case.geometry {
         crate::case::Geometry::Channel(c) => c.height,
         _ => anyhow::bail!("the soak case must be a channel"),
     };

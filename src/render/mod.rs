@@ -90,7 +90,7 @@ pub fn caption(case: &Case) -> String {
     let m = &case.model;
     let model = case.model.constitutive;
     // An axisymmetric run says so after its name.
-    let name = match case.geometry() {
+    let name = match &case.geometry {
         Geometry::Pipe(_) => format!("{} · axisymmetric", case.name),
         Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => format!("{} · axisymmetric", case.name),
         _ => case.name.clone(),
@@ -109,7 +109,7 @@ pub fn caption(case: &Case) -> String {
 
 /// The world rectangle a case is shown in.
 pub fn view_box(case: &Case) -> (DVec2, DVec2) {
-    match case.geometry() {
+    match &case.geometry {
         Geometry::Channel(c) => {
             let pad = 0.02 * c.height;
             (DVec2::new(0.0, -pad), DVec2::new(c.length, c.height + pad))

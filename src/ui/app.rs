@@ -105,7 +105,7 @@ struct Recording {
 /// The world rectangle that holds the fluid and the walls beside it (the plate under a drop),
 /// with a margin; the channel's and pipe's whole domain.
 fn fitted_view(s: &Snapshot, case: &Case) -> (DVec2, DVec2) {
-    if !matches!(case.geometry(), Geometry::Drop(_)) || s.x.is_empty() {
+    if !matches!(case.geometry, Geometry::Drop(_)) || s.x.is_empty() {
         return s.view;
     }
     let (lo, hi) =
@@ -530,7 +530,7 @@ impl Explorer {
         }
         ui.heading("Resolution");
         let mut r0 = self.controls.spacing;
-        let (lo, hi) = match self.case.as_deref().map(Case::geometry) {
+        let (lo, hi) = match self.case.as_deref().map(|c| &c.geometry) {
             Some(Geometry::Drop(_)) => (2e-4, 1.25e-3),
             _ => (0.005, 0.05),
         };
@@ -567,7 +567,7 @@ impl Explorer {
     /// (restarts it).
     fn symmetry_ui(&mut self, ui: &mut egui::Ui) {
         let Some(case) = self.case.as_deref() else { return };
-        let Some(drop) = &case.drop else { return };
+        let Some(drop) = case.geometry.as_drop() else { return };
         let mut symmetry = drop.symmetry;
         ui.horizontal(|ui| {
             ui.label("drop");
@@ -578,7 +578,7 @@ impl Explorer {
         });
         if symmetry != drop.symmetry {
             let mut changed = case.clone();
-            if let Some(d) = changed.drop.as_mut() {
+            if let Some(d) = changed.geometry.as_drop_mut() {
                 d.symmetry = symmetry;
             }
             match changed.validate() {
@@ -615,7 +615,7 @@ impl Explorer {
 
     fn plots_ui(&mut self, ui: &mut egui::Ui) {
         type Extract = fn(&Sample) -> Option<Real>;
-        let is_drop = matches!(self.case.as_deref().map(Case::geometry), Some(Geometry::Drop(_)));
+        let is_drop = matches!(self.case.as_deref().map(|c| &c.geometry), Some(Geometry::Drop(_)));
         let runs: Vec<&Series> = self.previous.iter().chain(std::iter::once(&self.current)).collect();
         let height = (ui.available_height() / 2.0 - 20.0).max(80.0);
         let reset = std::mem::take(&mut self.reset_plots);

@@ -138,7 +138,7 @@ pub struct RunStatus {
 
 /// The plots' sample of a probe row taken at time `t`.
 pub fn sample(case: &Case, t: Real, row: &ProbeRow) -> Sample {
-    match case.geometry() {
+    match &case.geometry {
         Geometry::Drop(_) => Sample {
             t,
             width: row.get("width").unwrap_or_default(),
