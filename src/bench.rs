@@ -49,7 +49,8 @@ pub struct BenchResult {
     pub wall_per_sim_ms: Real,
     /// Peak heap added while the solver was built and run, per fluid particle [bytes]; the
     /// solver's whole working memory (state, walls, mirrors, neighbour lists, pair kernels).
-    pub peak_heap_bytes_per_particle: Real,
+    /// `None` where the counting allocator is not installed ([`crate::memory`]).
+    pub peak_heap_bytes_per_particle: Option<Real>,
     /// Median over the repeats of this rate over the 1-thread rate of the same repeat (for
     /// more than one thread).
     pub speedup: Option<Real>,
@@ -64,15 +65,11 @@ impl BenchResult {
     pub fn line(&self, name: &str) -> String {
         let speedup = self.speedup.map_or(String::new(), |s| format!(" speedup={s:.3}"));
         let copies = self.copies_speedup.map_or(String::new(), |s| format!(" copies_speedup={s:.3}"));
+        let peak = self.peak_heap_bytes_per_particle.map_or("unmeasured".into(), |p| format!("{p:.0}"));
         format!(
             "case={name} particles={} threads={} particle_steps_per_s={:.0} neighbours={:.1} \
-             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={:.0}{speedup}{copies}",
-            self.particles,
-            self.threads,
-            self.particle_steps_per_s,
-            self.neighbours,
-            self.wall_per_sim_ms,
-            self.peak_heap_bytes_per_particle
+             wall_s_per_sim_ms={:.4} peak_heap_bytes_per_particle={peak}{speedup}{copies}",
+            self.particles, self.threads, self.particle_steps_per_s, self.neighbours, self.wall_per_sim_ms,
         )
     }
 }
@@ -99,7 +96,7 @@ struct Timed {
     particles: usize,
     neighbours: Real,
     sim_ms_per_step: Real,
-    peak: Real,
+    peak: Option<Real>,
 }
 
 /// A run of the case after its warm-up steps; it has no end time (the bench counts steps).
@@ -126,7 +123,7 @@ fn seconds_of(run: &mut Run, steps: u64) -> anyhow::Result<Real> {
 }
 
 fn run_once(case: &Case, steps: u64) -> anyhow::Result<Timed> {
-    let baseline = memory::reset_peak();
+    let baseline = crate::memory::reset_peak();
     let mut run = warmed_up(case)?;
     let secs = seconds_of(&mut run, steps)?;
     let solver = &run.solver;
@@ -136,7 +133,7 @@ fn run_once(case: &Case, steps: u64) -> anyhow::Result<Timed> {
         particles: n,
         neighbours: solver.mean_neighbours(),
         sim_ms_per_step: solver.params.dt * 1e3,
-        peak: memory::peak().saturating_sub(baseline) as Real / n as Real,
+        peak: crate::memory::peak_since(baseline).map(|p| p as Real / n as Real),
     })
 }
 
@@ -263,60 +260,6 @@ pub fn report(only: Option<&str>, repeats: usize, mut line: impl FnMut(String)) 
         }
     }
     Ok(())
-}
-
-/// Heap bytes of the whole process, counted by the global allocator (installed in lib.rs).
-pub mod memory {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
-
-    /// The system allocator with a count of live and peak bytes.
-    pub struct Counting;
-
-    static LIVE: AtomicUsize = AtomicUsize::new(0);
-    static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-    fn grew(bytes: usize) {
-        let now = LIVE.fetch_add(bytes, Relaxed) + bytes;
-        PEAK.fetch_max(now, Relaxed);
-    }
-
-    // SAFETY: every call is passed on unchanged to the system allocator; only counters are added.
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            let p = unsafe { System.alloc(layout) };
-            if !p.is_null() {
-                grew(layout.size());
-            }
-            p
-        }
-
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            unsafe { System.dealloc(ptr, layout) };
-            LIVE.fetch_sub(layout.size(), Relaxed);
-        }
-
-        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-            let p = unsafe { System.realloc(ptr, layout, new_size) };
-            if !p.is_null() {
-                LIVE.fetch_sub(layout.size(), Relaxed);
-                grew(new_size);
-            }
-            p
-        }
-    }
-
-    /// Sets the peak to the live heap and returns it [bytes].
-    pub fn reset_peak() -> usize {
-        let now = LIVE.load(Relaxed);
-        PEAK.store(now, Relaxed);
-        now
-    }
-
-    /// Largest live heap since the last reset [bytes].
-    pub fn peak() -> usize {
-        PEAK.load(Relaxed)
-    }
 }
 
 /// Median time to render one 1280×720 frame of the paper-resolution PTT drop (7 854 particles),

@@ -82,8 +82,9 @@ pub struct Particles {
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct MemoryUse {
     pub estimated_bytes: Real,
-    pub peak_heap_bytes: usize,
-    pub peak_heap_bytes_per_particle: Real,
+    /// `null` where the program does not count its heap ([`crate::memory`]).
+    pub peak_heap_bytes: Option<usize>,
+    pub peak_heap_bytes_per_particle: Option<Real>,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -233,7 +234,7 @@ pub fn run_from(
 ) -> Result<Summary, RunError> {
     prepare_output(&opts.out, &case.name, opts.overwrite).map_err(RunError::Output)?;
     let started = Instant::now();
-    let heap_before = crate::bench::memory::reset_peak();
+    let heap_before = crate::memory::reset_peak();
     let io = RunError::Io;
     let (mut run, resumed) = match start {
         Start::Initial => (Run::new(case.clone()), None),
@@ -297,11 +298,11 @@ pub fn run_from(
             .collect(),
         mass: MassBalance { initial: files.initial_mass, r#final: solver.total_mass() },
         memory: {
-            let peak = crate::bench::memory::peak().saturating_sub(heap_before);
+            let peak = crate::memory::peak_since(heap_before);
             MemoryUse {
                 estimated_bytes: case.memory_estimate(),
                 peak_heap_bytes: peak,
-                peak_heap_bytes_per_particle: peak as Real / solver.n_fluid().max(1) as Real,
+                peak_heap_bytes_per_particle: peak.map(|p| p as Real / solver.n_fluid().max(1) as Real),
             }
         },
         final_indicators: solver.indicators().into(),

@@ -11,6 +11,7 @@ pub mod case;
 pub mod checkpoint;
 pub mod figures;
 pub mod headless;
+pub mod memory;
 pub mod render;
 pub mod run;
 pub mod scenario;
@@ -18,7 +19,3 @@ pub mod sph;
 pub mod team;
 pub mod ui;
 pub mod vtk;
-
-/// Counts heap bytes for `ptt-sph bench` (peak memory per particle); otherwise the system allocator.
-#[global_allocator]
-static ALLOCATOR: bench::memory::Counting = bench::memory::Counting;

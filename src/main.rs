@@ -8,6 +8,11 @@ use ptt_sph::render::{Field, FrameSettings};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// The system allocator with a count of the heap, for the peak memory that `bench` and
+/// `summary.json` report.
+#[global_allocator]
+static ALLOCATOR: ptt_sph::memory::Counting = ptt_sph::memory::Counting;
+
 /// println! that ignores a closed stdout (`ptt-sph bench | head -1`) instead of panicking on it.
 macro_rules! say {
     ($($arg:tt)*) => {{
