@@ -4,8 +4,9 @@
 //! `--set KEY=VALUE` overrides edit the TOML document before it is parsed, so errors still
 //! point at a line.
 
-use crate::sph::artificial_stress::PairWeight;
-use crate::sph::{ArtificialStress, Constitutive, Quintic, Real};
+pub use crate::sph::artificial_stress::PairWeight;
+use crate::sph::{ArtificialStress, Quintic, Real};
+pub use crate::sph::{Constitutive, WallStress};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -29,44 +30,11 @@ fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) 
     CaseError::Invalid { key: key.into(), value: value.to_string(), reason: reason.into() }
 }
 
-/// The constitutive model names of case files.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelName {
-    Newtonian,
-    OldroydB,
-    PttLinear,
-    PttExponential,
-}
-
-/// The name users read (captions, the explorer, legends).
-impl std::fmt::Display for ModelName {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            ModelName::Newtonian => "Newtonian",
-            ModelName::OldroydB => "Oldroyd-B",
-            ModelName::PttLinear => "linear PTT",
-            ModelName::PttExponential => "exponential PTT",
-        })
-    }
-}
-
-impl From<ModelName> for Constitutive {
-    fn from(m: ModelName) -> Self {
-        match m {
-            ModelName::Newtonian => Constitutive::Newtonian,
-            ModelName::OldroydB => Constitutive::OldroydB,
-            ModelName::PttLinear => Constitutive::PttLinear,
-            ModelName::PttExponential => Constitutive::PttExponential,
-        }
-    }
-}
-
 /// `[model]`: the rheology in the paper's dimensionless groups.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Model {
-    pub constitutive: ModelName,
+    pub constitutive: Constitutive,
     /// PTT extensional parameter ε ≥ 0 (ignored by Oldroyd-B and Newtonian).
     pub epsilon: Real,
     /// Weissenberg number We = λ₁U/L > 0.
@@ -210,56 +178,7 @@ pub struct ArtificialStressSpec {
     pub coefficient: Real,
     /// Which pairs it acts on (default: those closer than r₀).
     #[serde(default)]
-    pub pair_weight: PairWeightName,
-}
-
-/// The pair-weight names of case files (see [`crate::sph::artificial_stress::PairWeight`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum PairWeightName {
-    /// min(f, 1)⁴ on every pair: the seed's f⁴, capped at 1.
-    Seed,
-    /// min(f⁴ − 1, 1/b) on pairs closer than r₀.
-    #[default]
-    Excess,
-}
-
-/// The case file's word for the weight.
-impl std::fmt::Display for PairWeightName {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            PairWeightName::Seed => "seed",
-            PairWeightName::Excess => "excess",
-        })
-    }
-}
-
-impl From<PairWeightName> for PairWeight {
-    fn from(w: PairWeightName) -> Self {
-        match w {
-            PairWeightName::Seed => PairWeight::Seed,
-            PairWeightName::Excess => PairWeight::Excess,
-        }
-    }
-}
-
-/// Where the wall dummies' polymer stress comes from (see [`crate::sph::WallStress`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum WallStressName {
-    /// The seed's S13 Shepard average of the fluid neighbours.
-    Shepard,
-    /// S11 integrated at the dummies (default).
-    Constitutive,
-}
-
-impl From<WallStressName> for crate::sph::WallStress {
-    fn from(w: WallStressName) -> Self {
-        match w {
-            WallStressName::Shepard => crate::sph::WallStress::Shepard,
-            WallStressName::Constitutive => crate::sph::WallStress::Constitutive,
-        }
-    }
+    pub pair_weight: PairWeight,
 }
 
 /// `[walls]`.
@@ -267,11 +186,11 @@ impl From<WallStressName> for crate::sph::WallStress {
 #[serde(deny_unknown_fields)]
 pub struct Walls {
     #[serde(default = "default_wall_stress")]
-    pub polymer_stress: WallStressName,
+    pub polymer_stress: WallStress,
 }
 
-fn default_wall_stress() -> WallStressName {
-    WallStressName::Constitutive
+fn default_wall_stress() -> WallStress {
+    WallStress::Constitutive
 }
 
 impl Default for Walls {
@@ -486,7 +405,7 @@ fn no_artificial_stress() -> ArtificialStressSpec {
     ArtificialStressSpec {
         form: ArtificialStressForm::None,
         coefficient: 0.0,
-        pair_weight: PairWeightName::Excess,
+        pair_weight: PairWeight::Excess,
     }
 }
 
@@ -672,7 +591,7 @@ impl Case {
     }
 
     pub fn constitutive(&self) -> Constitutive {
-        self.model.constitutive.into()
+        self.model.constitutive
     }
 
     pub fn artificial_stress(&self) -> ArtificialStress {
@@ -828,7 +747,7 @@ impl Model {
         if !(0.0..=1.0).contains(&self.beta) {
             return Err(invalid("model.beta", self.beta, "must lie in [0, 1]"));
         }
-        if self.beta == 0.0 && self.constitutive != ModelName::Newtonian {
+        if self.beta == 0.0 && self.constitutive != Constitutive::Newtonian {
             return Err(invalid(
                 "model.beta",
                 self.beta,
@@ -1085,7 +1004,7 @@ mod tests {
     fn overrides_reach_their_keys() {
         let set = |s: &str| vec![s.to_string()];
         let c = Case::from_toml(CHANNEL, "t", "t", &set("model.constitutive=ptt-linear")).unwrap();
-        assert_eq!(c.model.constitutive, ModelName::PttLinear);
+        assert_eq!(c.model.constitutive, Constitutive::PttLinear);
         let c = Case::from_toml(CHANNEL, "t", "t", &set("time.dt=1e-4")).unwrap();
         assert_eq!(c.time.dt, Some(1e-4));
         let e = Case::from_toml(CHANNEL, "t", "t", &set("model.beta=1.5")).unwrap_err();

@@ -28,13 +28,26 @@ use glam::{DMat2, DVec2};
 /// The exponent n of f_ij.
 pub const EXPONENT: i32 = 4;
 
-/// Which pairs the correction acts on (see the module note).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which pairs the correction acts on (see the module note); `artificial_stress.pair_weight` of
+/// a case file (`seed` or `excess`, the default).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum PairWeight {
     /// F = min(f, 1)ⁿ on every pair: the seed's fⁿ, capped at 1.
     Seed,
     /// F = min(fⁿ − 1, 1/b) on pairs closer than r₀, 0 beyond.
+    #[default]
     Excess,
+}
+
+/// The case file's word for the weight.
+impl std::fmt::Display for PairWeight {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            PairWeight::Seed => "seed",
+            PairWeight::Excess => "excess",
+        })
+    }
 }
 
 /// F_ij as a function of W(r_ij) for one weight and coefficient b.

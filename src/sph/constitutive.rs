@@ -3,8 +3,10 @@
 use super::Real;
 use glam::DMat2;
 
-/// Which constitutive equation closes the polymer stress τ.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which constitutive equation closes the polymer stress τ (`model.constitutive` of a case file,
+/// in kebab case: `ptt-linear`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Constitutive {
     /// τ ≡ 0; the whole viscosity is the solvent's.
     Newtonian,
@@ -14,6 +16,18 @@ pub enum Constitutive {
     PttLinear,
     /// f = exp((ελ₁/η_p) tr τ).
     PttExponential,
+}
+
+/// The name users read (captions, the explorer, legends).
+impl std::fmt::Display for Constitutive {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Constitutive::Newtonian => "Newtonian",
+            Constitutive::OldroydB => "Oldroyd-B",
+            Constitutive::PttLinear => "linear PTT",
+            Constitutive::PttExponential => "exponential PTT",
+        })
+    }
 }
 
 /// Rheological parameters in physical units.

@@ -63,8 +63,10 @@ pub struct Params {
     pub guard: Guard,
 }
 
-/// Where the wall dummies' polymer stress τ_w comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Where the wall dummies' polymer stress τ_w comes from (`walls.polymer_stress` of a case file:
+/// `shepard` or `constitutive`, the default).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum WallStress {
     /// S13: the Shepard average of the fluid neighbours. It samples τ about 1.3 r₀ inside the
     /// fluid, a first-order error in the wall stress.

@@ -1,7 +1,7 @@
 //! The explorer window: controls, the particle view (the shared renderer, as a texture), live plots.
 
 use super::worker::{Command, Event, Frame, ModelChange, RunStatus, Sample};
-use crate::case::{ArtificialStressForm, Case, Geometry, ModelName, PairWeightName, Symmetry};
+use crate::case::{ArtificialStressForm, Case, Constitutive, Geometry, PairWeight, Symmetry};
 use crate::render::{self, Field, FrameSettings, Range, Snapshot};
 use crate::sph::Real;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -462,9 +462,12 @@ impl Explorer {
         ui.heading("Rheology");
         let mut m = self.controls.model.clone();
         egui::ComboBox::from_label("model").selected_text(m.constitutive.to_string()).show_ui(ui, |ui| {
-            for v in
-                [ModelName::Newtonian, ModelName::OldroydB, ModelName::PttLinear, ModelName::PttExponential]
-            {
+            for v in [
+                Constitutive::Newtonian,
+                Constitutive::OldroydB,
+                Constitutive::PttLinear,
+                Constitutive::PttExponential,
+            ] {
                 ui.selectable_value(&mut m.constitutive, v, v.to_string());
             }
         });
@@ -502,7 +505,7 @@ impl Explorer {
         egui::ComboBox::from_label("pairs")
             .selected_text(m.artificial_stress.pair_weight.to_string())
             .show_ui(ui, |ui| {
-                for v in [PairWeightName::Excess, PairWeightName::Seed] {
+                for v in [PairWeight::Excess, PairWeight::Seed] {
                     ui.selectable_value(&mut m.artificial_stress.pair_weight, v, v.to_string());
                 }
             })

@@ -3,7 +3,7 @@
 //! with `try_send`, and probe samples that could not be delivered travel with the next frame).
 
 use crate::analysis::probes::{ProbeRow, Reference};
-use crate::case::{ArtificialStressSpec, Case, Geometry, ModelName};
+use crate::case::{ArtificialStressSpec, Case, Constitutive, Geometry};
 use crate::checkpoint::{Checkpoint, CheckpointError, RunProgress};
 use crate::render::Snapshot;
 use crate::run::{Advanced, Run};
@@ -17,7 +17,7 @@ use std::time::{Duration, Instant};
 /// The rheology and artificial stress a user can change while a run goes on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelChange {
-    pub constitutive: ModelName,
+    pub constitutive: Constitutive,
     pub epsilon: Real,
     pub we: Real,
     pub re: Real,
