@@ -2,6 +2,7 @@
 //! 0.2 r₀), and the mean plane area of the particles (μ/ρ, in r₀²), at t = 0.035, 0.04, 0.045,
 //! 0.05, 0.06, 0.08 and 0.1 s of a drop case; docs/axisymmetric.md quotes it.
 //! Usage: cargo run --release --example pairing -- CASE [KEY=VALUE ...]
+use ptt_sph::analysis::probes::paired_fraction;
 use ptt_sph::case::Case;
 use ptt_sph::run::{Advanced, Run};
 use std::ops::ControlFlow;
@@ -33,30 +34,15 @@ fn main() {
 
 fn report(run: &Run) {
     let (s, r0) = (&run.solver.state, run.solver.params.spacing);
-    let n = s.len();
-    // Pairs closer than 0.2 r₀: sweep the particles in order of x.
-    let mut by_x: Vec<usize> = (0..n).collect();
-    by_x.sort_by(|&a, &b| s.x[a].x.total_cmp(&s.x[b].x));
-    let mut paired = vec![false; n];
-    for (a, &i) in by_x.iter().enumerate() {
-        for &j in &by_x[a + 1..] {
-            if s.x[j].x - s.x[i].x > 0.2 * r0 {
-                break;
-            }
-            if s.x[i].distance(s.x[j]) < 0.2 * r0 {
-                (paired[i], paired[j]) = (true, true);
-            }
-        }
-    }
     let area = |i: usize| match run.solver.params.axisymmetry {
         Some(axis) => axis.plane_mass(s.ring_mass[i], s.x[i]) / (s.rho[i] * r0 * r0),
         None => run.solver.mass / (s.rho[i] * r0 * r0),
     };
-    let k = paired.iter().filter(|p| **p).count();
+    let n = s.len();
     let mean_area = (0..n).map(area).sum::<f64>() / n as f64;
     println!(
         "t={:.3} s: {:.1} % of {n} particles paired (closer than 0.2 r0); mean plane area {mean_area:.3} r0²",
         run.solver.time,
-        100.0 * k as f64 / n as f64
+        100.0 * paired_fraction(&run.solver, 0.2 * r0)
     );
 }

@@ -2,10 +2,10 @@
 # The round Oldroyd-B drop (cases/drop_axisymmetric.toml) against Figueiredo et al. (2016) at each
 # spacing given (coarse to fine), with each run's wall time, then the benchmark's three events and
 # their changes between consecutive spacings (scripts/round_drop_benchmark.py).
-# Usage: scripts/round_drop_benchmark.sh [r0 ...]   (default 5e-4 4e-4 2.5e-4 2e-4; THREADS=N).
+# Usage: scripts/round_drop_benchmark.sh [r0 ...]   (default 5e-4 4e-4 2.5e-4 2e-4 1.6e-4; THREADS=N).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if [ $# -gt 0 ]; then SPACINGS=("$@"); else SPACINGS=(5e-4 4e-4 2.5e-4 2e-4); fi
+if [ $# -gt 0 ]; then SPACINGS=("$@"); else SPACINGS=(5e-4 4e-4 2.5e-4 2e-4 1.6e-4); fi
 OUT="${OUT:-target/round-drop}"
 mkdir -p "$OUT"
 cargo build --release -q

@@ -2,7 +2,7 @@
 //! against the Figueiredo et al. (2016) benchmark needs minutes per run and lives in
 //! `scripts/round_drop_benchmark.sh` (docs/validation.md). Each test states its tolerance.
 
-use ptt_sph::analysis::probes::drop_probes;
+use ptt_sph::analysis::probes::{drop_probes, paired_fraction};
 use ptt_sph::case::Case;
 use ptt_sph::run::simulate;
 use ptt_sph::sph::Real;
@@ -73,4 +73,23 @@ fn the_impact_is_thread_independent() {
     let (one, two) = (run(1), run(2));
     assert_eq!(one.state, two.state, "1 and 2 threads differ");
     assert!(drop_probes(&one).get("diameter").expect("probe") > 0.021, "the drop has spread");
+}
+
+#[test]
+fn the_spreading_round_drop_keeps_its_particles_apart() {
+    // After impact the outward-moving rings crowd the meridian plane (each ring's plane area
+    // shrinks as its radius grows). With the artificial stress weighted on each particle's own
+    // spacing, fewer than 20 % of the particles have a neighbour closer than 0.2 r₀ at every
+    // 500th step to t = 0.06 s (11.5 % at t = 0.05 s); weighted on r₀, as in the planar drop, a
+    // third did (33.9 % at t = 0.05 s).
+    let c = case(&["discretisation.spacing=4e-4", "time.end=0.06"]);
+    let r0 = c.discretisation.spacing;
+    let mut worst: Real = 0.0;
+    simulate(&c, |s| {
+        if s.step % 500 == 0 {
+            worst = worst.max(paired_fraction(s, 0.2 * r0));
+        }
+    })
+    .expect("stable");
+    assert!(worst < 0.2, "{:.1} % of the particles paired", 100.0 * worst);
 }

@@ -288,6 +288,26 @@ fn push_indicators(solver: &Solver, values: &mut Vec<(&'static str, Real)>) {
     values.push(("max_speed", ind.max_speed));
 }
 
+/// The share of the fluid particles that have another fluid particle closer than `distance`:
+/// collapsed pairs, which a tensile (or pairing) instability leaves.
+pub fn paired_fraction(solver: &Solver, distance: Real) -> Real {
+    let x = &solver.state.x;
+    let mut by_x: Vec<usize> = (0..x.len()).collect();
+    by_x.sort_by(|&a, &b| x[a].x.total_cmp(&x[b].x));
+    let mut paired = vec![false; x.len()];
+    for (a, &i) in by_x.iter().enumerate() {
+        for &j in &by_x[a + 1..] {
+            if x[j].x - x[i].x > distance {
+                break;
+            }
+            if x[i].distance(x[j]) < distance {
+                (paired[i], paired[j]) = (true, true);
+            }
+        }
+    }
+    paired.iter().filter(|p| **p).count() as Real / x.len().max(1) as Real
+}
+
 /// The probes of whichever geometry the case has.
 pub fn probes(case: &Case, solver: &Solver, reference: Option<&Reference>) -> ProbeRow {
     match &case.geometry {

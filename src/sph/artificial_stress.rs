@@ -21,6 +21,13 @@
 //! pairs that have come closer than the lattice spacing are pushed apart, so on an undisturbed
 //! lattice c_F = 0 and the correction vanishes where the particles are in order; the cap b·F ≤ 1
 //! keeps the push below the tension it corrects (at r₀ = 4e-4 m, F ≤ 5 diverged at impact).
+//!
+//! **Axisymmetric runs: f at the particles' own spacing.** A ring that moves outward stretches
+//! azimuthally, and its area in the meridian plane, μ/ρ, shrinks: after the round drop's impact
+//! the plane holds its particles at about 0.7 r₀. Weighted on r₀, the correction then acts on the
+//! crowded lattice's every neighbour, as in the planar seed weight, and the round drop paired (a
+//! half of its particles closer than 0.2 r₀ to another, docs/axisymmetric.md). There f_ij is taken
+//! against the pair's own spacing Δx = √(μ/ρ) ([`PairFactor::at_spacing`]).
 
 use super::Real;
 use glam::{DMat2, DVec2};
@@ -64,8 +71,19 @@ impl PairFactor {
         Self { weight, inv_w_r0: 1.0 / w_r0, cap: 1.0 / coefficient }
     }
 
+    /// F_ij with f_ij = W(r_ij)/W(r₀).
     pub fn of(&self, w_ij: Real) -> Real {
-        let f = w_ij * self.inv_w_r0;
+        self.weight(w_ij * self.inv_w_r0)
+    }
+
+    /// F_ij with f_ij taken at the pair's own spacing, f_ij = W(r_ij)·½(1/W(Δx_i) + 1/W(Δx_j)),
+    /// from `inv_w_i` = 1/W(Δx_i) of each particle (axisymmetric runs, where Δx_i = √(μ_i/ρ_i), the
+    /// side of the particle's plane area, shrinks as its ring moves out: module note).
+    pub fn at_spacing(&self, w_ij: Real, inv_w_i: Real, inv_w_j: Real) -> Real {
+        self.weight(w_ij * 0.5 * (inv_w_i + inv_w_j))
+    }
+
+    fn weight(&self, f: Real) -> Real {
         match self.weight {
             PairWeight::Seed => f.min(1.0).powi(EXPONENT),
             PairWeight::Excess => (f.powi(EXPONENT) - 1.0).clamp(0.0, self.cap),
@@ -152,6 +170,23 @@ fn principal_map(sigma: DMat2, r: impl Fn(Real) -> Real) -> DMat2 {
 mod tests {
     use super::*;
     use crate::sph::Quintic;
+
+    #[test]
+    fn the_weight_at_a_particles_own_spacing_is_the_r0_weight_scaled_to_it() {
+        // at_spacing with 1/W(r₀) for both particles is `of`; at a spacing Δx < r₀ a pair at Δx
+        // has f = 1 (the seed weight's cap, the excess weight's zero), as a pair at r₀ has on
+        // the undisturbed lattice.
+        let k = Quintic::new(0.9);
+        for weight in [PairWeight::Seed, PairWeight::Excess] {
+            let f = PairFactor::new(weight, k.w(1.0), 0.6);
+            let inv = 1.0 / k.w(1.0);
+            for r in [0.3, 0.7, 1.0, 1.4] {
+                assert_eq!(f.at_spacing(k.w(r), inv, inv), f.of(k.w(r)));
+            }
+            let inv_dx = 1.0 / k.w(0.7);
+            assert!((f.at_spacing(k.w(0.7), inv_dx, inv_dx) - f.of(k.w(1.0))).abs() < 1e-12);
+        }
+    }
 
     #[test]
     fn principal_map_acts_on_the_principal_stresses_of_a_rotated_tensor() {

@@ -264,6 +264,9 @@ struct Scratch {
     /// σ/ρ² of every particle (the pair term of S10).
     sigma_rho2: Vec<DMat2>,
     art: Vec<DMat2>,
+    /// 1/W(√(μ/ρ)) of every particle: the artificial stress's f at its own spacing (axisymmetric
+    /// runs only; [`PairFactor::at_spacing`]).
+    inv_w_spacing: Vec<Real>,
     /// For each mirror: (fluid source, wall); fixed between neighbour rebuilds.
     mirror_of: Vec<(usize, usize)>,
     /// For each axis ghost: the particle it reflects (fluid, dummy or mirror); fixed between
@@ -764,6 +767,7 @@ fn assemble_motion(team: &Team, params: &Params, mass: Real, state: &FluidState,
     }
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
+    s.inv_w_spacing.resize(if axis.is_some() { n } else { 0 }, 0.0);
 }
 
 /// Every fluid particle, dummy and mirror within `reach` of the axis, in index order: the sources
@@ -983,6 +987,12 @@ fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mu
         });
     }
     if let Some(axis) = params.axisymmetry {
+        let volume = &s.volume;
+        team.for_each(leaves(&mut s.inv_w_spacing), |(n0, inv_w)| {
+            for (n, inv_w) in (n0..).zip(inv_w) {
+                *inv_w = 1.0 / params.kernel.w(volume[n].sqrt());
+            }
+        });
         team.for_each(leaves(&mut s.hoop_force), |(i0, force)| {
             for (i, force) in (i0..).zip(force) {
                 *force = hoop_force(&axis, params, state, &sums[i], i);
@@ -1041,7 +1051,12 @@ fn momentum_of<const AXISYMMETRIC: bool>(
             m_ij -= DMat2::IDENTITY * ((axis.pair_weight(s.x[i], s.x[j]) - 1.0) * s.p_acoustic_rho2[j]);
         }
         if let Some(factor) = pair_factor {
-            m_ij += (art[i] + art[j]) * factor.of(w);
+            let f = if AXISYMMETRIC {
+                factor.at_spacing(w, s.inv_w_spacing[i], s.inv_w_spacing[j])
+            } else {
+                factor.of(w)
+            };
+            m_ij += (art[i] + art[j]) * f;
         }
         acc += if AXISYMMETRIC { (m_ij * g) * s.mu[j] } else { m_ij * g };
     }
