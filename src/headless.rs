@@ -401,9 +401,11 @@ impl Files {
 
     /// What is due after a step; true when the run is to stop here (at `stop_at`, with a checkpoint).
     fn after_step(&mut self, run: &mut Run, stop_at: Option<Real>) -> anyhow::Result<bool> {
-        let output = &run.case.output;
+        let o = &run.case.output;
+        let (probe_interval, frame_interval, checkpoint_interval) =
+            (o.probe_interval, o.frame_interval, o.checkpoint_interval);
         let dt = run.solver.params.dt;
-        if run.due(output.probe_interval) {
+        if run.due(probe_interval) {
             self.write_probes(run)?;
         }
         while let Some(&t) = self.profile_times.get(self.next_profile) {
@@ -413,12 +415,11 @@ impl Files {
             self.write_profile(run)?;
             self.next_profile += 1;
         }
-        let output = &run.case.output;
-        if run.due(output.frame_interval) {
+        if run.due(frame_interval) {
             self.write_frames(run)?;
         }
         let stop = stop_at.is_some_and(|t| run.solver.time + 0.5 * dt >= t) && !run.finished();
-        if stop || output.checkpoint_interval.is_some_and(|i| run.due(i)) {
+        if stop || checkpoint_interval.is_some_and(|i| run.due(i)) {
             self.write_checkpoint(run)?;
         }
         Ok(stop)
