@@ -26,7 +26,8 @@ pub enum CaseError {
     Invalid { key: String, value: String, reason: String },
 }
 
-fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> CaseError {
+/// The error of a value out of its range: the key, the value and why.
+pub(crate) fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> CaseError {
     CaseError::Invalid { key: key.into(), value: value.to_string(), reason: reason.into() }
 }
 

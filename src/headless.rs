@@ -1,6 +1,6 @@
 //! `--headless`: run a case to its end time and write probes, profiles and a summary.
 
-use crate::analysis::probes::{self, Reference};
+use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::case::{Case, Geometry, Physics, TimeStepLimits};
 use crate::checkpoint::{Checkpoint, RunProgress};
 use crate::run::{Advanced, Run};
@@ -342,15 +342,15 @@ impl Files {
     /// run a checkpoint was written by.
     fn open(run: &mut Run, opts: &RunOptions, resumed: Option<RunProgress>) -> anyhow::Result<Self> {
         let out = opts.out.clone();
-        let case = run.case.clone();
+        let first = resumed.is_none().then(|| run.probes());
+        let case = &run.case;
         let probes_path = out.join("probes.csv");
-        let probes = match &resumed {
-            Some(r) => CsvWriter::resume(&probes_path, &r.probes_csv)?,
-            None => {
-                let first = run.probes();
-                let header: Vec<&str> = first.values.iter().map(|(n, _)| *n).collect();
+        let probes = match (&first, &resumed) {
+            (Some(row), _) => {
+                let header: Vec<&str> = row.values.iter().map(|(n, _)| *n).collect();
                 CsvWriter::create(&probes_path, &header)?
             }
+            (None, r) => CsvWriter::resume(&probes_path, r.as_ref().map_or("", |r| &r.probes_csv))?,
         };
         let height = match &case.geometry {
             Geometry::Channel(c) => Some(c.height),
@@ -369,7 +369,7 @@ impl Files {
         let frames_before = resumed.as_ref().map_or(0, |r| r.frames_written);
         let frames = match &opts.frames {
             Some(settings) => {
-                Some(crate::render::FrameWriter::resume(&out, settings.clone(), &case, frames_before)?)
+                Some(crate::render::FrameWriter::resume(&out, settings.clone(), case, frames_before)?)
             }
             None => None,
         };
@@ -392,8 +392,8 @@ impl Files {
             max_u_p2_error: resumed.as_ref().and_then(|r| r.max_u_p2_error),
             initial_mass: resumed.as_ref().map_or_else(|| run.solver.total_mass(), |r| r.initial_mass),
         };
-        if resumed.is_none() {
-            files.write_probes(run)?;
+        if let Some(row) = first {
+            files.record(run, &row)?;
             files.write_frames(run)?;
         }
         Ok(files)
@@ -427,6 +427,11 @@ impl Files {
 
     fn write_probes(&mut self, run: &mut Run) -> anyhow::Result<()> {
         let row = run.probes();
+        self.record(run, &row)
+    }
+
+    /// Writes a probe row and tracks the largest |u_p2 − u_p2_ref|.
+    fn record(&mut self, run: &Run, row: &ProbeRow) -> anyhow::Result<()> {
         if let (Some(u), Some(r)) = (row.get("u_p2"), row.get("u_p2_ref")) {
             let e = (u - r).abs() / run.case.physics().velocity_scale;
             self.max_u_p2_error = Some(self.max_u_p2_error.map_or(e, |m| m.max(e)));
@@ -436,10 +441,8 @@ impl Files {
 
     fn write_profile(&mut self, run: &mut Run) -> anyhow::Result<()> {
         let Some((height, w)) = self.profiles.as_mut() else { return Ok(()) };
+        run.advance_reference();
         let t = run.solver.time;
-        if let Some(r) = run.reference.as_mut() {
-            r.advance_to(t);
-        }
         for [y, u, xy, xx, yy] in probes::channel_profile(&run.solver, *height, 40) {
             let u_ref = run.reference.as_ref().map_or(Real::NAN, |r| r.u(y, t));
             w.row(&[t, y, u, xy, xx, yy, u_ref])?;

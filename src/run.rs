@@ -80,11 +80,16 @@ impl Run {
         (self.solver.step - self.origin.0).is_multiple_of(every) || self.finished()
     }
 
-    /// The probes of the current state, with the reference advanced to it.
-    pub fn probes(&mut self) -> ProbeRow {
+    /// Brings the reference solution to the solver's time.
+    pub fn advance_reference(&mut self) {
         if let Some(r) = self.reference.as_mut() {
             r.advance_to(self.solver.time);
         }
+    }
+
+    /// The probes of the current state, with the reference advanced to it.
+    pub fn probes(&mut self) -> ProbeRow {
+        self.advance_reference();
         probes::probes(&self.case, &self.solver, self.reference.as_ref())
     }
 

@@ -342,13 +342,13 @@ pub const MAX_EXPLORER_PARTICLES: Real = 2e5;
 pub fn fits_explorer(case: &Case) -> Result<(), crate::case::CaseError> {
     let n = case.fluid_particles();
     if n > MAX_EXPLORER_PARTICLES {
-        return Err(crate::case::CaseError::Invalid {
-            key: "discretisation.spacing".into(),
-            value: case.discretisation.spacing.to_string(),
-            reason: format!(
+        return Err(crate::case::invalid(
+            "discretisation.spacing",
+            case.discretisation.spacing,
+            format!(
                 "about {n:.3e} particles; the explorer runs at most {MAX_EXPLORER_PARTICLES:.0e} (run it with --headless)"
             ),
-        });
+        ));
     }
     case.check_machine_memory()
 }
