@@ -471,7 +471,7 @@ impl Solver {
             .map(|(i, w)| {
                 let wall = &self.params.walls[w];
                 let volume = match self.params.axisymmetry {
-                    None => self.mass / self.params.eos.rho0,
+                    None => self.mass / s.rho[i],
                     Some(_) => self.volume(i),
                 };
                 let (x, v) = (wall.reflect(s.x[i]), wall.mirror_velocity(s.v[i]));
