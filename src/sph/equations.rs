@@ -1,6 +1,6 @@
-//! The seed's pair terms, one function each, with their equation numbers (Yang et al. 2011). The
-//! solver's fused passes (`solver.rs`) call them pair by pair, so that one loop over the
-//! neighbours gathers several of them; each reads here as its equation.
+//! The seed's terms, one function each, with their equation numbers (Yang et al. 2011). The
+//! solver's fused passes (`kinematics.rs`, `forces.rs`) call them pair by pair, so that one loop
+//! over the neighbours gathers several of them; each reads here as its equation.
 
 use super::Real;
 use glam::{DMat2, DVec2};
@@ -17,6 +17,20 @@ pub fn velocity_gradient(v_ji: DVec2, volume_j: Real, grad_w: DVec2) -> DMat2 {
 #[inline(always)]
 pub fn continuity(m_j: Real, v_ji: DVec2, grad_w: DVec2) -> Real {
     -(m_j * v_ji.dot(grad_w))
+}
+
+/// S10, one neighbour's part of the momentum equation Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j²) · ∇_i W_ij,
+/// with `pair` = σ_i/ρ_i² + σ_j/ρ_j² (plus whatever corrections the pass adds to the pair's tensor),
+/// before the factor m_j.
+#[inline(always)]
+pub fn momentum(pair: DMat2, grad_w: DVec2) -> DVec2 {
+    pair * grad_w
+}
+
+/// S3 and S5, the total stress σ = −p I + η_s γ̇ + τ with γ̇ = k + kᵀ.
+#[inline(always)]
+pub fn total_stress(p: Real, eta_s: Real, k: DMat2, tau: DMat2) -> DMat2 {
+    DMat2::IDENTITY * -p + (k + k.transpose()) * eta_s + tau
 }
 
 /// Monaghan's (1992) artificial viscosity (not in the seed), as −Π_ij: Π_ij = −αch (v_ij · x_ij) /
@@ -51,5 +65,18 @@ mod tests {
         assert!(artificial_viscosity(1.0, x_ij, x_ij) < 0.0);
         assert_eq!(artificial_viscosity(1.0, -x_ij, x_ij), 0.0);
         assert_eq!(shepard_weight(2.0, 4.0, 3.0), 1.5);
+    }
+
+    #[test]
+    fn total_stress_and_momentum_read_as_their_equations() {
+        // Simple shear u = γ̇y: σ = −p I + η_s γ̇ (off-diagonal) + τ; a pair under uniform pressure
+        // pushes along −∇W scaled by 2p/ρ².
+        let k = DMat2::from_cols_array(&[0.0, 0.0, 2.0, 0.0]);
+        let tau = DMat2::from_cols_array(&[3.0, 1.0, 1.0, 0.0]);
+        let sigma = total_stress(5.0, 0.5, k, tau);
+        assert_eq!(sigma, DMat2::from_cols_array(&[-2.0, 2.0, 2.0, -5.0]));
+        let (p, rho) = (2.0, 1.0);
+        let pair = DMat2::IDENTITY * (-p / (rho * rho)) * 2.0;
+        assert_eq!(momentum(pair, DVec2::new(0.5, -1.0)), DVec2::new(-2.0, 4.0));
     }
 }

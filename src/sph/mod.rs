@@ -8,17 +8,30 @@
 //! - σ = −p I + η_s γ̇ + τ; tension is positive.
 //! - Particles are ordered fluid, then wall dummies, then mirrors in every per-evaluation array.
 //!
-//! This module depends on glam and rayon only: no UI, no files.
+//! The core knows nothing of the UI or of files; it uses glam for its vectors, the crate's thread
+//! team (`crate::team`) for its parallel loops and multiversion for the AVX2 copies of its pair loops.
+//!
+//! The step (`solver.rs`) is a script of stages (`stages.rs`): the integrator's updates of the
+//! state (`state.rs`), the images beyond walls and the axis (`layout.rs`), the pass over the pairs
+//! for kernel values, velocity gradient and continuity (`kinematics.rs`) and the pass for stresses
+//! and momentum (`forces.rs`); each term is a function of `equations.rs` or of its own module.
 
 pub mod artificial_stress;
 pub mod axisymmetric;
 pub mod constitutive;
 pub mod eos;
 pub mod equations;
+mod forces;
 pub mod guard;
 pub mod kernel;
+mod kinematics;
+mod layout;
 pub mod neighbours;
+mod params;
+mod scratch;
 pub mod solver;
+mod stages;
+mod state;
 pub mod walls;
 
 /// The solver's floating-point type.
@@ -30,8 +43,12 @@ pub use constitutive::{Constitutive, Rheology};
 pub use eos::Eos;
 pub use guard::{Divergence, Guard, Quantity};
 pub use kernel::Quintic;
+pub use layout::Image;
 pub use neighbours::PeriodicX;
-pub use solver::{FluidState, Image, Indicators, Params, SavedSolver, Solver, StageTimings, WallStress};
+pub use params::{Params, WallStress};
+pub use solver::{Indicators, Solver};
+pub use stages::{Stage, StageTimings};
+pub use state::{FluidState, SavedSolver};
 pub use walls::Wall;
 
 /// Largest absolute component of a 2×2 matrix.

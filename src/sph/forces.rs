@@ -1,0 +1,164 @@
+//! The force pass: every particle's stress (the wall dummies' from their fluid neighbours, S13),
+//! then the momentum equation S10 of every fluid particle from the kernel values of the
+//! kinematics pass.
+
+use super::Real;
+use super::artificial_stress::PairFactor;
+use super::axisymmetric::Axisymmetry;
+use super::equations;
+use super::layout::Origin;
+use super::params::{Params, WallStress};
+use super::scratch::{LEAF, PairKernel, PairSums, Scratch, leaves};
+use super::state::FluidState;
+use super::walls::Wall;
+use crate::team::Team;
+use glam::{DMat2, DVec2};
+use multiversion::multiversion;
+
+/// σ = −p I + η_s γ̇ + τ (S3, S5) and the artificial stress tensor of every particle, from ρ and τ
+/// after they have advanced: the fluid's, the source's on a mirror, and on a wall dummy ρ₀ with p
+/// (and, with [`WallStress::Shepard`], τ) as Shepard averages over its fluid neighbours (S13):
+/// A_w = Σ_j (m_j/ρ_j) A_j W_wj / Σ_j (m_j/ρ_j) W_wj, the wall-normal normal stress zero.
+/// Axisymmetric runs: the Shepard averages also take the axis ghosts of the fluid, with their
+/// areas and reflected τ, and every fluid particle gets its hoop force.
+pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
+    let (eta_s, eos) = (params.rheology.eta_s, params.eos);
+    let art = params.artificial_stress;
+    let layout = s.images.layout(params, s.n_fluid);
+    let (neighbours, kern, sums, mu) = (&s.neighbours, &s.kern, &s.sums, &s.mu);
+    let wall_values = |n: usize, w: usize| {
+        let (mut den, mut p, mut tau) = (0.0, 0.0, DMat2::ZERO);
+        let base = neighbours.start[n];
+        for (k, &j) in neighbours.of(n).iter().enumerate() {
+            let j = j as usize;
+            let (source, ghost) = layout.source(j);
+            if source < layout.n_fluid {
+                // The area m/ρ (axisymmetric: μ/ρ) at the advanced ρ.
+                let m_j = if layout.axis.is_some() { mu[j] } else { mass };
+                let vw = equations::shepard_weight(m_j, state.rho[source], kern[base + k].w);
+                den += vw;
+                p += vw * eos.pressure(state.rho[source]);
+                tau += layout.reflected(ghost, state.tau[source], Axisymmetry::reflect_tensor) * vw;
+            }
+        }
+        let tau = match params.wall_stress {
+            WallStress::Constitutive => state.wall_tau[w],
+            WallStress::Shepard if den > 0.0 => tau * (1.0 / den),
+            WallStress::Shepard => DMat2::ZERO,
+        };
+        (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
+    };
+    // (σ/ρ², R, p′/ρ²) of particle n.
+    let stress = |n: usize| {
+        let rho = layout.density(n, state, eos.rho0);
+        let (source, ghost) = layout.source(n);
+        let (p, tau) = match layout.origin(source) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
+            Origin::Wall(..) => wall_values(source, source - layout.n_fluid),
+        };
+        let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
+        let k = layout.velocity_gradient(n, sums);
+        let sigma = equations::total_stress(p, eta_s, k, tau);
+        if sigma == DMat2::ZERO {
+            // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
+            return (DMat2::ZERO, DMat2::ZERO, 0.0);
+        }
+        let inv_rho2 = 1.0 / (rho * rho);
+        (sigma * inv_rho2, art.tensor(sigma, p, rho), (p - eos.p_b) * inv_rho2)
+    };
+    let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
+    if params.axisymmetry.is_some() {
+        team.for_each(runs.zip(s.p_acoustic_rho2.chunks_mut(LEAF)), |(((n0, sigma_rho2), r), q)| {
+            for (n, ((sigma_rho2, r), q)) in (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q)) {
+                (*sigma_rho2, *r, *q) = stress(n);
+            }
+        });
+    } else {
+        team.for_each(runs, |((n0, sigma_rho2), r)| {
+            for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
+                (*sigma_rho2, *r, _) = stress(n);
+            }
+        });
+    }
+    if let Some(axis) = params.axisymmetry {
+        let volume = &s.volume;
+        team.for_each(leaves(&mut s.inv_w_spacing), |(n0, inv_w)| {
+            for (n, inv_w) in (n0..).zip(inv_w) {
+                *inv_w = 1.0 / params.kernel.w(volume[n].sqrt());
+            }
+        });
+        team.for_each(leaves(&mut s.hoop_force), |(i0, force)| {
+            for (i, force) in (i0..).zip(force) {
+                *force = hoop_force(&axis, params, state, &sums[i], i);
+            }
+        });
+    }
+}
+
+/// The hoop force per unit mass of fluid particle i (see [`super::axisymmetric`]).
+#[inline]
+fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &PairSums, i: usize) -> DVec2 {
+    let (rho, eta_s) = (state.rho[i], params.rheology.eta_s);
+    let deviator = (sums.k + sums.k.transpose()) * eta_s + state.tau[i];
+    let hoop_deviator = 2.0 * eta_s * sums.hoop + state.tau_hoop[i];
+    let p_acoustic = params.eos.pressure(rho) - params.eos.p_b;
+    axis.hoop_acceleration(state.x[i], rho, deviator, hoop_deviator, p_acoustic)
+}
+
+/// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F of fluid particle
+/// i, with the artificial viscosity's sum from the kinematics pass.
+pub(super) fn acceleration<'a>(
+    params: &'a Params,
+    mass: Real,
+    s: &'a Scratch,
+) -> impl Fn(usize) -> DVec2 + Sync + 'a {
+    let art = &params.artificial_stress;
+    let pair_factor = art
+        .is_active()
+        .then(|| PairFactor::new(params.pair_weight, params.kernel.w(params.spacing), art.coefficient()));
+    move |i| match params.axisymmetry {
+        Some(axis) => {
+            momentum_of::<true>(i, s, pair_factor, Some(axis))
+                + s.sums[i].viscous
+                + s.hoop_force[i]
+                + params.body_force
+        }
+        None => {
+            (momentum_of::<false>(i, s, pair_factor, None) + s.sums[i].viscous) * mass + params.body_force
+        }
+    }
+}
+
+/// Σ_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij of S10 for target i; also compiled
+/// for AVX2, as [`kinematics_of`]. `pair_factor` gives F_ij where there is artificial stress.
+/// Axisymmetric runs take the plane mass μ_j into the sum (planar ones multiply by m outside).
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn momentum_of<const AXISYMMETRIC: bool>(
+    i: usize,
+    s: &Scratch,
+    pair_factor: Option<PairFactor>,
+    axis: Option<Axisymmetry>,
+) -> DVec2 {
+    let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
+    let axis = if AXISYMMETRIC { axis } else { None };
+    let base = neighbours.start[i];
+    let mut acc = DVec2::ZERO;
+    for (n, &j) in neighbours.of(i).iter().enumerate() {
+        let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
+        let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
+        if let Some(axis) = axis {
+            m_ij -= DMat2::IDENTITY * ((axis.pair_weight(s.x[i], s.x[j]) - 1.0) * s.p_acoustic_rho2[j]);
+        }
+        if let Some(factor) = pair_factor {
+            let f = if AXISYMMETRIC {
+                factor.at_spacing(w, s.inv_w_spacing[i], s.inv_w_spacing[j])
+            } else {
+                factor.of(w)
+            };
+            m_ij += (art[i] + art[j]) * f;
+        }
+        let a_ij = equations::momentum(m_ij, g);
+        acc += if AXISYMMETRIC { a_ij * s.mu[j] } else { a_ij };
+    }
+    acc
+}

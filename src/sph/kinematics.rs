@@ -1,0 +1,136 @@
+//! The kinematics pass: one loop over the pairs of every fluid and wall particle gives the kernel
+//! values (kept for the force pass), the velocity gradient S12, the continuity equation S9 and the
+//! artificial viscosity's pair sum.
+
+use super::Real;
+use super::axisymmetric::Axisymmetry;
+use super::equations;
+use super::neighbours::{NeighbourList, delta};
+use super::params::Params;
+use super::scratch::{PairKernel, PairSums, Scratch};
+use crate::team::{Team, fill_ranges};
+use glam::{DMat2, DVec2};
+use multiversion::multiversion;
+
+/// Pairs per block of the kinematics pass.
+const LANES: usize = 8;
+
+/// One pass over the pairs of every fluid and wall particle: the kernel values W_ij, ∇_i W_ij
+/// (kept for the later passes), the velocity gradient, the fluid's Dρ/Dt and the artificial
+/// viscosity's pair sum:
+/// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
+/// Axisymmetric runs take the plane masses μ_j for m_j and add the hoop part −ρ_i v_r/r to S9.
+pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scratch) {
+    let (neighbours, x, v, rho, volume, mu) = (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume, &s.mu);
+    let h = params.kernel.h;
+    let (two_alpha_c_h, eps_h2) = (2.0 * params.artificial_viscosity * params.eos.c * h, 0.01 * h * h);
+    let n_fluid = s.n_fluid;
+    let pairs = Pairs { params, mass, n_fluid, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 };
+    let viscous = two_alpha_c_h > 0.0;
+    s.kern.resize(neighbours.pairs.len(), PairKernel::default());
+    s.sums.resize(neighbours.n_targets(), PairSums::default());
+    fill_ranges(team, &mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
+        *sums = match (viscous, params.axisymmetry) {
+            (true, None) => kinematics_of::<true, false>(i, &pairs, out),
+            (false, None) => kinematics_of::<false, false>(i, &pairs, out),
+            (true, Some(axis)) => {
+                hoop_continuity(i, n_fluid, &pairs, axis, kinematics_of::<true, true>(i, &pairs, out))
+            }
+            (false, Some(axis)) => {
+                hoop_continuity(i, n_fluid, &pairs, axis, kinematics_of::<false, true>(i, &pairs, out))
+            }
+        };
+    });
+}
+
+/// The hoop part of continuity: k_θθ = v_r/r and Dρ_i/Dt −= ρ_i k_θθ for a fluid particle (a
+/// dummy is at rest: k_θθ = 0).
+#[inline]
+fn hoop_continuity(
+    i: usize,
+    n_fluid: usize,
+    pairs: &Pairs,
+    axis: Axisymmetry,
+    mut sums: PairSums,
+) -> PairSums {
+    if i < n_fluid {
+        sums.hoop = axis.hoop_strain_rate(pairs.x[i], pairs.v[i]);
+        sums.drho -= pairs.rho[i] * sums.hoop;
+    }
+    sums
+}
+
+/// What the kinematics pass reads. The artificial viscosity (Monaghan 1992, not in the seed) is
+/// Π_ij = −α c h min(v_ij·x_ij, 0) / ((r_ij² + 0.01h²) ρ̄_ij) with ρ̄_ij = (ρ_i + ρ_j)/2, and
+/// Dv_i/Dt gains −Σ_j m_j Π_ij ∇_i W_ij; with α = 0 the sum is zero.
+struct Pairs<'a> {
+    params: &'a Params,
+    mass: Real,
+    n_fluid: usize,
+    neighbours: &'a NeighbourList,
+    x: &'a [DVec2],
+    v: &'a [DVec2],
+    rho: &'a [Real],
+    volume: &'a [Real],
+    /// Plane masses μ_j (axisymmetric runs).
+    mu: &'a [Real],
+    /// 2αch.
+    two_alpha_c_h: Real,
+    /// 0.01h².
+    eps_h2: Real,
+}
+
+/// The kinematics pass for target i, its kernel values into `out`. Compiled also for AVX2 (chosen
+/// at run time), which packs four lanes where baseline x86-64 packs two; there is no fused
+/// multiply-add without `mul_add`, so both versions give the same numbers.
+#[multiversion(targets("x86_64+avx2+fma"))]
+fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
+    i: usize,
+    pairs: &Pairs,
+    out: &mut [PairKernel],
+) -> PairSums {
+    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 } =
+        *pairs;
+    let (kernel, periodic) = (params.kernel, params.periodic);
+    let (mut k, mut d_rho, mut r_min, mut viscous) = (DMat2::ZERO, 0.0, Real::INFINITY, DVec2::ZERO);
+    let rho_i = rho[i];
+    // The kernel values of a block of pairs are computed lane by lane over fixed-size arrays,
+    // which the compiler turns into packed square roots and divisions; the sums then run in pair
+    // order.
+    for (block, js) in out.chunks_mut(LANES).zip(neighbours.of(i).chunks(LANES)) {
+        let (mut dx, mut dy, mut rho_j) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for (n, &j) in js.iter().enumerate() {
+            let d = delta(periodic, x[i], x[j as usize]);
+            (dx[n], dy[n]) = (d.x, d.y);
+            if VISCOUS {
+                rho_j[n] = rho[j as usize];
+            }
+        }
+        let (mut r, mut w, mut f, mut q) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for n in 0..LANES {
+            let r2 = dx[n] * dx[n] + dy[n] * dy[n];
+            r[n] = r2.sqrt();
+            (w[n], f[n]) = kernel.w_grad_factor(r[n]);
+            if VISCOUS {
+                q[n] = two_alpha_c_h / ((r2 + eps_h2) * (rho_i + rho_j[n])); // −Π_ij / min(v_ij·x_ij, 0)
+            }
+        }
+        for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {
+            let j = j as usize;
+            let g = DVec2::new(dx[n] * f[n], dy[n] * f[n]);
+            *pair = PairKernel { w: w[n], grad_w: g };
+            let v_ji = v[j] - v[i];
+            k += equations::velocity_gradient(v_ji, volume[j], g);
+            let m_j = if AXISYMMETRIC { mu[j] } else { mass };
+            d_rho += equations::continuity(m_j, v_ji, g);
+            if VISCOUS {
+                let pi = equations::artificial_viscosity(q[n], v_ji, DVec2::new(dx[n], dy[n]));
+                viscous += g * if AXISYMMETRIC { pi * m_j } else { pi };
+            }
+            if j < nf {
+                r_min = r_min.min(r[n]);
+            }
+        }
+    }
+    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous, hoop: 0.0 }
+}

@@ -1,0 +1,170 @@
+//! The evolving state of the fluid and the integrator's updates of it.
+//!
+//! Kick–drift–kick (velocity Verlet) with one rate evaluation per step: v += ½Δt a and x += Δt v
+//! ([`FluidState::kick_drift`]); ρ and τ over Δt from the rates at the new positions
+//! ([`FluidState::advance_material`]); v += ½Δt a with the new accelerations
+//! ([`FluidState::kick`]). Density is advanced with the mid-step velocity between the two kicks, so
+//! the acoustic pair (ρ, v) is integrated like (x, v) in Störmer–Verlet: second order and neutrally
+//! stable up to the acoustic time-step limit.
+
+use super::Real;
+use super::constitutive::Rheology;
+use super::guard::Flag;
+use super::neighbours::delta;
+use super::params::Params;
+use super::scratch::{LEAF, PairSums, leaves};
+use super::walls::Wall;
+use crate::team::Team;
+use glam::{DMat2, DVec2};
+
+/// The evolving state: the fluid particles, and the wall dummies' polymer stress when it is
+/// integrated ([`super::WallStress::Constitutive`]; empty otherwise). Axisymmetric runs add each
+/// particle's hoop stress τ_θθ and its fixed ring mass (both empty in planar runs).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FluidState {
+    pub x: Vec<DVec2>,
+    pub v: Vec<DVec2>,
+    pub rho: Vec<Real>,
+    pub tau: Vec<DMat2>,
+    pub wall_tau: Vec<DMat2>,
+    pub tau_hoop: Vec<Real>,
+    /// M_i = 2π r_i ρ_i A_i [kg], fixed.
+    pub ring_mass: Vec<Real>,
+}
+
+impl FluidState {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// The opening half of a step, one pass: v += ½Δt · a, then x += Δt · v; in an axisymmetric run
+    /// a ring that drifts through the axis comes out on the other side with v_r reversed (its ghost
+    /// comes in). Returns the largest distance of a particle from where it was at the last
+    /// neighbour rebuild (`built_at`; ∞ when there was none), which decides the next rebuild.
+    pub(super) fn kick_drift(
+        &mut self,
+        team: &Team,
+        params: &Params,
+        accel: &[DVec2],
+        built_at: &[DVec2],
+    ) -> Real {
+        let (dt, periodic, axis) = (params.dt, params.periodic, params.axisymmetry);
+        let leaves = leaves(&mut self.x).zip(self.v.chunks_mut(LEAF)).zip(accel.chunks(LEAF));
+        team.map_reduce(
+            leaves,
+            |(((i0, x), v), a)| {
+                let mut moved: Real = 0.0;
+                for (i, ((x, v), a)) in (i0..).zip(x.iter_mut().zip(v).zip(a)) {
+                    *v += *a * (0.5 * dt);
+                    *x += *v * dt;
+                    if let Some(p) = periodic {
+                        *x = p.wrap_position(*x);
+                    }
+                    if let Some(axis) = axis
+                        && axis.radius(*x) < 0.0
+                    {
+                        (*x, *v) = (axis.reflect(*x), axis.reflect(*v));
+                    }
+                    let from_build =
+                        built_at.get(i).map_or(Real::INFINITY, |&x0| delta(periodic, *x, x0).length());
+                    moved = moved.max(from_build);
+                }
+                moved
+            },
+            0.0,
+            Real::max,
+        )
+    }
+
+    /// The closing half of a step, one pass: a = Dv/Dt from `acceleration` into `accel`, v += ½Δt · a,
+    /// the divergence guard's look at each particle as soon as it is kicked, and the smallest of
+    /// the fluid's nearest-neighbour distances in `sums`. Returns the lowest-numbered particle the
+    /// guard flags (whatever the thread count) and that distance.
+    pub(super) fn accelerate_kick_scan(
+        &mut self,
+        team: &Team,
+        params: &Params,
+        accel: &mut [DVec2],
+        acceleration: impl Fn(usize) -> DVec2 + Sync,
+        sums: &[PairSums],
+    ) -> (Option<(usize, Flag)>, Real) {
+        let (half_dt, guard, rho0) = (0.5 * params.dt, &params.guard, params.eos.rho0);
+        let Self { x, v, rho, tau, .. } = self;
+        let leaves = leaves(v).zip(accel.chunks_mut(LEAF)).zip(sums.chunks(LEAF));
+        team.map_reduce(
+            leaves,
+            |(((i0, v), a), sums)| {
+                let (mut flagged, mut nearest) = (None, Real::INFINITY);
+                for (i, ((v, a), sums)) in (i0..).zip(v.iter_mut().zip(a).zip(sums)) {
+                    *a = acceleration(i); // S10
+                    *v += *a * half_dt; // the closing kick
+                    flagged = flagged.or_else(|| guard.flag(x[i], *v, rho[i], tau[i], rho0).map(|f| (i, f)));
+                    nearest = nearest.min(sums.nearest);
+                }
+                (flagged, nearest)
+            },
+            (None, Real::INFINITY),
+            |(f, r), (g, q)| (f.or(g), r.min(q)),
+        )
+    }
+
+    /// ρ += dt · Dρ/Dt (S9) and τ over dt by the midpoint rule of S11 under the step's velocity
+    /// gradient, from the pair sums of the fluid and then the wall dummies (whose τ is integrated
+    /// with [`super::WallStress::Constitutive`]).
+    pub(super) fn advance_material(&mut self, team: &Team, dt: Real, rheology: &Rheology, sums: &[PairSums]) {
+        let midpoint = |k: DMat2, tau: DMat2| {
+            let half = tau + rheology.stress_rate(k, tau) * (0.5 * dt);
+            tau + rheology.stress_rate(k, half) * dt
+        };
+        let (fluid, wall) = sums.split_at(self.x.len());
+        let Self { rho, tau, tau_hoop, wall_tau, .. } = self;
+        if tau_hoop.is_empty() {
+            let fluid_leaves = rho.chunks_mut(LEAF).zip(tau.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
+            team.for_each(fluid_leaves, |((rho, tau), sums)| {
+                for ((rho, tau), t) in rho.iter_mut().zip(tau).zip(sums) {
+                    *rho += t.drho * dt;
+                    *tau = midpoint(t.k, *tau);
+                }
+            });
+        } else {
+            // The same midpoint rule on (τ, τ_θθ) together.
+            let rate = |t: &PairSums, tau, hoop| rheology.axisymmetric_stress_rate(t.k, t.hoop, tau, hoop);
+            let fluid_leaves = rho
+                .chunks_mut(LEAF)
+                .zip(tau.chunks_mut(LEAF))
+                .zip(tau_hoop.chunks_mut(LEAF))
+                .zip(fluid.chunks(LEAF));
+            team.for_each(fluid_leaves, |(((rho, tau), hoop), sums)| {
+                for (((rho, tau), hoop), t) in rho.iter_mut().zip(tau).zip(hoop).zip(sums) {
+                    *rho += t.drho * dt;
+                    let (d, dh) = rate(t, *tau, *hoop);
+                    let (d, dh) = rate(t, *tau + d * (0.5 * dt), *hoop + dh * (0.5 * dt));
+                    (*tau, *hoop) = (*tau + d * dt, *hoop + dh * dt);
+                }
+            });
+        }
+        team.for_each(wall_tau.chunks_mut(LEAF).zip(wall.chunks(LEAF)), |(wall_tau, sums)| {
+            for (tau, t) in wall_tau.iter_mut().zip(sums) {
+                // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
+                if t.k != DMat2::ZERO || *tau != DMat2::ZERO {
+                    *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
+                }
+            }
+        });
+    }
+}
+
+/// A solver's evolving values, as [`super::Solver::saved`] gives them (checkpoints).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SavedSolver {
+    pub state: FluidState,
+    pub time: Real,
+    pub step: u64,
+    pub(super) accel: Vec<DVec2>,
+    pub(super) min_pair: Real,
+    pub(super) built_at: Vec<DVec2>,
+}
