@@ -101,8 +101,7 @@ struct Timed {
 
 /// A run of the case after its warm-up steps; it has no end time (the bench counts steps).
 fn warmed_up(case: &Case) -> anyhow::Result<Run> {
-    let mut unending = case.clone();
-    unending.time.end = Real::INFINITY;
+    let unending = case.with_overrides(&["time.end=1e30".into()])?;
     let mut run = Run::new(unending);
     take_steps(&mut run, WARM_UP_STEPS)?;
     Ok(run)
@@ -292,15 +291,16 @@ mod tests {
         let bench = CASES.iter().find(|c| c.name == "drop-ptt").unwrap();
         let at_impact = Case::builtin(bench.file, &[]).unwrap();
         let full = Case::builtin("drop_ptt", &[]).unwrap();
-        let (d0, d1) =
-            (full.geometry.as_drop().cloned().unwrap(), at_impact.geometry.as_drop().cloned().unwrap());
+        let drop_of =
+            |c: &Case| c.flow().as_any().downcast_ref::<crate::flow::drop::Drop>().cloned().unwrap();
+        let (d0, d1) = (drop_of(&full), drop_of(&at_impact));
         let g = d0.gravity.abs();
         // Time of the free fall from the release height to the bench's start, and the speed there.
         let (v0, fall) = (-d0.velocity[1], d0.centre[1] - d1.centre[1]);
         let t0 = ((v0 * v0 + 2.0 * g * fall).sqrt() - v0) / g;
         let close = |a: Real, b: Real| (a / b - 1.0).abs() < 1e-6;
         assert!(close(-d1.velocity[1], v0 + g * t0), "speed {} against {}", -d1.velocity[1], v0 + g * t0);
-        assert!(close(at_impact.time.end + t0, full.time.end), "end {} + {t0}", at_impact.time.end);
+        assert!(close(at_impact.time().end + t0, full.time().end), "end {} + {t0}", at_impact.time().end);
         let (p0, p1) = (full.physics(), at_impact.physics());
         for (what, a, b) in [
             ("eta", p1.eta, p0.eta),
@@ -310,13 +310,19 @@ mod tests {
         ] {
             assert!(close(a, b), "{what}: bench {a} against the paper drop's {b}");
         }
-        let mut same = full.clone();
-        same.name.clone_from(&at_impact.name);
-        same.description.clone_from(&at_impact.description);
-        same.geometry = crate::case::Geometry::Drop(d1);
-        (same.model.re, same.model.we) = (at_impact.model.re, at_impact.model.we);
-        same.fluid.sound_speed = at_impact.fluid.sound_speed;
-        same.time.end = at_impact.time.end;
+        // The paper drop with the bench's name, start, Re, We, c and end is the bench's case.
+        let m = at_impact.model();
+        let sets = [
+            format!("name={}", at_impact.name()),
+            format!("description={:?}", at_impact.description()),
+            format!("drop.centre=[{}, {}]", d1.centre[0], d1.centre[1]),
+            format!("drop.velocity=[{}, {}]", d1.velocity[0], d1.velocity[1]),
+            format!("model.re={}", m.re),
+            format!("model.we={}", m.we),
+            format!("fluid.sound_speed={}", at_impact.fluid().sound_speed.unwrap()),
+            format!("time.end={}", at_impact.time().end),
+        ];
+        let same = full.with_overrides(&sets).unwrap();
         assert_eq!(same, at_impact, "the two drop cases differ in more than the start");
     }
 }

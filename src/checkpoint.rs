@@ -88,7 +88,7 @@ impl Checkpoint {
     /// The solver and the reference it continues with, for `case` (checked with
     /// [`Self::check_case`] or read from the checkpoint itself), and the run loop's state.
     pub fn resume(self, case: &Case) -> (Solver, Option<Reference>, RunProgress) {
-        let mut reference = Reference::for_case(case);
+        let mut reference = crate::run::reference_of(case);
         if let Some(r) = reference.as_mut() {
             r.restore(self.run.reference.clone());
         }
@@ -103,8 +103,8 @@ impl Checkpoint {
 
     /// Refuses a `given` case that differs from the checkpoint's in anything but its end time.
     pub fn check_case(&self, path: &Path, given: &Case) -> Result<(), CheckpointError> {
-        let mut saved = self.case(path)?;
-        saved.time.end = given.time.end;
+        let saved = self.case(path)?;
+        let saved = saved.with_overrides(&[format!("time.end={}", given.time().end)]).unwrap_or(saved);
         if saved == *given {
             return Ok(());
         }
@@ -113,7 +113,11 @@ impl Checkpoint {
             a.lines().zip(b.lines()).find(|(x, y)| x != y).map_or("a table differs".to_string(), |(x, y)| {
                 format!("the checkpoint has `{x}`, the case `{y}`")
             });
-        Err(CheckpointError::OtherCase { path: path.display().to_string(), theirs: saved.name, difference })
+        Err(CheckpointError::OtherCase {
+            path: path.display().to_string(),
+            theirs: saved.name().to_string(),
+            difference,
+        })
     }
 
     pub fn to_bytes(&self) -> Vec<u8> {

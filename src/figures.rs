@@ -1,7 +1,7 @@
 //! Parameter sweeps and the seed paper's figures: every point is an ordinary headless run in a
 //! folder of its own; plots are read back from those folders' CSV files.
 
-use crate::case::{Case, CaseError, Geometry};
+use crate::case::{Case, CaseError};
 use crate::headless::{self, RunError, RunOptions};
 use crate::render::{FrameSettings, Snapshot};
 use crate::sph::Real;
@@ -174,7 +174,7 @@ fn run_point(
         animate: false,
         stop_at: None,
     };
-    let end = case.time.end;
+    let end = case.time().end;
     match progress.run(label, |report| headless::run(case, &opts, |t| report(t / end))) {
         Ok(_) => Ok(Point { value: value.to_string(), dir, case: case.clone() }),
         Err(RunError::Diverged(d, _)) => Err(SweepError::Diverged(format!("{label}: {d}"))),
@@ -195,20 +195,11 @@ pub enum SweepError {
     Output(String),
 }
 
-/// The quantity a sweep plot shows for a case.
-fn main_quantity(case: &Case) -> (&'static str, &'static str) {
-    match &case.geometry {
-        Geometry::Drop(_) => ("width", "drop width [m]"),
-        Geometry::Channel(_) => ("u_p2", "u at point 2 [m/s]"),
-        Geometry::Pipe(_) => ("u_p2", "u on the axis [m/s]"),
-    }
-}
-
 fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
     let Some(first) = points.first() else { return Ok(()) };
     let mut csv = String::new();
     let mut series = vec![];
-    let (q, q_label) = main_quantity(&first.case);
+    let (q, q_label) = first.case.flow().main_quantity();
     for (k, p) in points.iter().enumerate() {
         let t = Table::read(&p.dir.join("probes.csv"))?;
         if k == 0 {
@@ -223,7 +214,7 @@ fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
     headless::write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
     line_chart(
         &out.join("sweep.png"),
-        &format!("{} — {key} sweep", first.case.name),
+        &format!("{} — {key} sweep", first.case.name()),
         "t [s]",
         q_label,
         &series,
@@ -545,7 +536,7 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
                 &progress,
             )?;
             for p in &pts {
-                let r0 = p.case.discretisation.spacing;
+                let r0 = p.case.discretisation().spacing;
                 let d = Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "body_width");
                 let d = d.into_iter().map(|(t, w)| (t / time_unit, (w + r0) / d0)).collect();
                 series.push(match symmetry {
@@ -584,7 +575,7 @@ fn drop_sequence(plan: &Plan, progress: &Progress) -> anyhow::Result<image::Rgba
             let case = Case::builtin(file, &[sets.as_slice(), &["time.end=0.1".to_string()]].concat())?;
             let mut shots = vec![];
             let mut next = 0;
-            let end = case.time.end;
+            let end = case.time().end;
             progress
                 .run(file, |report| {
                     crate::run::simulate(&case, |s| {

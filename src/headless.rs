@@ -1,7 +1,7 @@
 //! `--headless`: run a case to its end time and write probes, profiles and a summary.
 
 use crate::analysis::probes::{self, ProbeRow, Reference};
-use crate::case::{Case, Geometry, Physics, TimeStepLimits};
+use crate::case::{Case, Physics, TimeStepLimits};
 use crate::checkpoint::{Checkpoint, RunProgress};
 use crate::run::{Advanced, Run};
 use crate::sph::{Divergence, Indicators, Real};
@@ -232,7 +232,7 @@ pub fn run_from(
     start: Start,
     mut progress: impl FnMut(Real),
 ) -> Result<Summary, RunError> {
-    prepare_output(&opts.out, &case.name, opts.overwrite).map_err(RunError::Output)?;
+    prepare_output(&opts.out, case.name(), opts.overwrite).map_err(RunError::Output)?;
     let started = Instant::now();
     let heap_before = crate::memory::reset_peak();
     let io = RunError::Io;
@@ -245,7 +245,7 @@ pub fn run_from(
     };
     let mut files = Files::open(&mut run, opts, resumed).map_err(io)?;
     let ended = run.complete(|run| {
-        if run.due(run.case.output.probe_interval) {
+        if run.due(run.case.output().probe_interval) {
             progress(run.solver.time);
         }
         match files.after_step(run, opts.stop_at) {
@@ -280,7 +280,7 @@ pub fn run_from(
     };
     let solver = &run.solver;
     let summary = Summary {
-        case_name: case.name.clone(),
+        case_name: case.name().to_string(),
         case: case.clone(),
         physics: case.physics(),
         dt: solver.params.dt,
@@ -352,11 +352,7 @@ impl Files {
             }
             (None, r) => CsvWriter::resume(&probes_path, r.as_ref().map_or("", |r| &r.probes_csv))?,
         };
-        let height = match &case.geometry {
-            Geometry::Channel(c) => Some(c.height),
-            Geometry::Pipe(p) => Some(p.radius),
-            Geometry::Drop(_) => None,
-        };
+        let height = case.flow().profile_span();
         let profiles_path = out.join("profiles.csv");
         let profiles = match (height, resumed.as_ref().and_then(|r| r.profiles_csv.as_ref())) {
             (None, _) => None,
@@ -373,12 +369,12 @@ impl Files {
             }
             None => None,
         };
-        let vtk = match (case.output.vtk, &resumed) {
+        let vtk = match (case.output().vtk, &resumed) {
             (false, _) => None,
             (true, None) => Some(VtkWriter::new(&out)?),
             (true, Some(r)) => Some(VtkWriter::resume(&out, r.vtk_series.clone())?),
         };
-        let mut profile_times = case.output.profile_times.clone();
+        let mut profile_times = case.output().profile_times.clone();
         profile_times.sort_by(Real::total_cmp);
         let mut files = Self {
             out,
@@ -401,7 +397,7 @@ impl Files {
 
     /// What is due after a step; true when the run is to stop here (at `stop_at`, with a checkpoint).
     fn after_step(&mut self, run: &mut Run, stop_at: Option<Real>) -> anyhow::Result<bool> {
-        let o = &run.case.output;
+        let o = &run.case.output();
         let (probe_interval, frame_interval, checkpoint_interval) =
             (o.probe_interval, o.frame_interval, o.checkpoint_interval);
         let dt = run.solver.params.dt;

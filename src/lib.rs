@@ -10,6 +10,7 @@ pub mod builtin;
 pub mod case;
 pub mod checkpoint;
 pub mod figures;
+pub mod flow;
 pub mod headless;
 pub mod memory;
 pub mod render;

@@ -408,7 +408,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
         Some((_, c)) => headless::Start::Checkpoint(Box::new(c)),
         None => headless::Start::Initial,
     };
-    let out = cli.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&case.name));
+    let out = cli.out.clone().unwrap_or_else(|| PathBuf::from("out").join(case.name()));
     let frames = (!cli.no_frames).then(|| FrameSettings {
         width: cli.size.0,
         height: cli.size.1,
@@ -427,7 +427,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
         indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}%  t = {msg}  eta {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let end = case.time.end;
+    let end = case.time().end;
     let result = headless::run_from(&case, &opts, start, |t| {
         bar.set_position((1000.0 * t / end) as u64);
         bar.set_message(format!("{t:.5} s"));

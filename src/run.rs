@@ -5,7 +5,7 @@
 //! tests and figures, the soak and the bench — is a closure called after each step by
 //! [`Run::advance`]; it asks [`Run::due`] whether an interval of simulated time has passed.
 
-use crate::analysis::probes::{self, ProbeRow, Reference};
+use crate::analysis::probes::{ProbeRow, Reference};
 use crate::case::Case;
 use crate::checkpoint::{Checkpoint, RunProgress};
 use crate::scenario;
@@ -40,7 +40,7 @@ impl Run {
     /// A run of `case` from its initial state.
     pub fn new(case: Case) -> Self {
         let solver = scenario::build(&case);
-        let reference = Reference::for_case(&case);
+        let reference = reference_of(&case);
         Self { case, solver, reference, origin: (0, 0.0) }
     }
 
@@ -59,14 +59,14 @@ impl Run {
             self.origin = (self.solver.step, self.solver.time);
         }
         self.solver.params = params;
-        self.reference = Reference::for_case(&case);
+        self.reference = reference_of(&case);
         self.case = case;
     }
 
     /// The step at which the run reaches `time.end` (the last step may end just past it).
     pub fn end_step(&self) -> u64 {
         let (step, time) = self.origin;
-        step + ((self.case.time.end - time) / self.solver.params.dt - 1e-9).ceil().max(0.0) as u64
+        step + ((self.case.time().end - time) / self.solver.params.dt - 1e-9).ceil().max(0.0) as u64
     }
 
     pub fn finished(&self) -> bool {
@@ -90,7 +90,7 @@ impl Run {
     /// The probes of the current state, with the reference advanced to it.
     pub fn probes(&mut self) -> ProbeRow {
         self.advance_reference();
-        probes::probes(&self.case, &self.solver, self.reference.as_ref())
+        self.case.flow().probes(&self.solver, self.reference.as_ref())
     }
 
     /// Advances up to `steps` steps, stopping at the end time, calling `each` after every step;
@@ -120,6 +120,11 @@ impl Run {
     }
 }
 
+/// The exact or method-of-lines solution of a case's flow and fluid, when it has one.
+pub fn reference_of(case: &Case) -> Option<Reference> {
+    case.flow().reference(case.fluid().density, case.rheology())
+}
+
 /// Runs a case in memory (no files) to its end time, calling `each_step` after every step;
 /// returns the solver at the end or the divergence.
 pub fn simulate(case: &Case, mut each_step: impl FnMut(&Solver)) -> Result<Solver, Box<Divergence>> {
@@ -141,11 +146,11 @@ mod tests {
     fn a_run_ends_at_the_step_the_case_names_and_samples_on_its_interval() {
         let case = Case::builtin("poiseuille_ptt", &["time.end=0.02".into()]).unwrap();
         let (steps, dt) = (case.steps(), case.dt());
-        let every = (case.output.probe_interval / dt).round() as u64;
+        let every = (case.output().probe_interval / dt).round() as u64;
         let mut run = Run::new(case);
         let mut sampled = Vec::new();
         let ended = run.complete(|r| {
-            if r.due(r.case.output.probe_interval) {
+            if r.due(r.case.output().probe_interval) {
                 sampled.push(r.solver.step);
             }
             ControlFlow::<()>::Continue(())
@@ -155,9 +160,7 @@ mod tests {
         let expected: Vec<u64> = (1..=steps).filter(|s| s % every == 0 || *s == steps).collect();
         assert_eq!(sampled, expected);
         // Raising the end time lets a finished run go on; intervals keep their origin.
-        let mut later = run.case.clone();
-        later.time.end = 0.03;
-        run.retune(later);
+        run.retune(run.case.with_overrides(&["time.end=0.03".into()]).unwrap());
         assert!(matches!(run.advance(1, |_| ControlFlow::<()>::Continue(())), Advanced::Steps));
         assert_eq!(run.solver.step, steps + 1);
     }
@@ -168,8 +171,7 @@ mod tests {
         let mut run = Run::new(case.clone());
         run.advance(10, |_| ControlFlow::<()>::Continue(()));
         let (step, time) = (run.solver.step, run.solver.time);
-        let mut slower = case;
-        slower.time.dt = Some(0.5 * run.solver.params.dt);
+        let slower = case.with_overrides(&[format!("time.dt={}", 0.5 * run.solver.params.dt)]).unwrap();
         run.retune(slower);
         let dt = run.solver.params.dt;
         assert_eq!(run.end_step(), step + ((0.02 - time) / dt - 1e-9).ceil() as u64);

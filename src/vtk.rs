@@ -59,7 +59,7 @@ impl VtkWriter {
         let rows = rows(solver);
         let name = format!("vtk/particles_{:06}.vtp", self.series.len());
         let axisymmetric = solver.params.axisymmetry.is_some();
-        let bytes = polydata(&rows, solver.time, axisymmetric, &case.name);
+        let bytes = polydata(&rows, solver.time, axisymmetric, case.name());
         write_atomic(&self.out.join(&name), &bytes)?;
         self.series.push((solver.time, name));
         write_atomic(&self.out.join("particles.pvd"), collection(&self.series).as_bytes())

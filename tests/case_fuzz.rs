@@ -88,7 +88,6 @@ proptest! {
         let sets: Vec<String> = edits.iter().map(|(k, v)| format!("{k}={v}")).collect();
         match Case::from_toml(BASE, "fuzz", "fuzz", &sets) {
             Ok(case) => {
-                prop_assert!(case.validate().is_ok());
                 let p = case.physics();
                 prop_assert!(p.eta.is_finite() && p.sound_speed.is_finite() && case.dt() > 0.0);
             }

@@ -2,8 +2,9 @@
 //! Each test states its tolerance; all run the seed geometry (0.2 × 1, r₀ = 0.02, h = 0.9 r₀).
 
 use ptt_sph::analysis::analytical::{Channel, LineReference};
-use ptt_sph::analysis::probes::{Reference, channel_probes};
+use ptt_sph::analysis::probes::Reference;
 use ptt_sph::case::Case;
+use ptt_sph::run::reference_of;
 use ptt_sph::run::simulate;
 use ptt_sph::sph::{Real, Solver};
 use std::path::Path;
@@ -18,7 +19,7 @@ fn run_centreline(case: &Case, every: u64) -> (Vec<(Real, Real)>, Solver) {
     let mut samples = vec![];
     let solver = simulate(case, |s| {
         if s.step % every == 0 {
-            let row = channel_probes(s, 1.0, None);
+            let row = case.flow().probes(s, None);
             samples.push((s.time, row.values[1].1));
         }
     })
@@ -31,7 +32,7 @@ fn oldroyd_b_follows_waters_and_king() {
     // Criterion: |u_p2 − u_WK| ≤ 2 % of the steady value U = 0.111803 at every sample to t = 5;
     // the first overshoot (0.318121 at t = 0.4725) within 2 % in value and in time.
     let c = case("cases/poiseuille_oldroyd_b.toml", &[]);
-    let Some(Reference::OldroydB(wk)) = Reference::for_case(&c) else { panic!("Oldroyd-B reference") };
+    let Some(Reference::OldroydB(wk)) = reference_of(&c) else { panic!("Oldroyd-B reference") };
     let (samples, _) = run_centreline(&c, 10);
     let u = wk.u0();
     let mut worst: Real = 0.0;
@@ -50,7 +51,7 @@ fn linear_ptt_reaches_the_steady_cubic() {
     // to e^{−6.6}); every particle's τ_xy within 2 % of the largest steady |τ_xy| (the wall value) of
     // the Cruz–Pinho–Oliveira cubic at its height.
     let c = case("cases/poiseuille_ptt.toml", &["time.end=6"]);
-    let Some(Reference::Line(line)) = Reference::for_case(&c) else { panic!("PTT reference") };
+    let Some(Reference::Line(line)) = reference_of(&c) else { panic!("PTT reference") };
     let steady: &Channel = &line.channel;
     let (samples, solver) = run_centreline(&c, 1000);
     let u_c = samples.last().map(|s| s.1).unwrap_or_default();
@@ -68,7 +69,7 @@ fn linear_ptt_transient_follows_the_line_reference() {
     // Criterion: |u_p2 − u_MOL| ≤ 2 % of U to t = 3 (no analytical transient exists for PTT; the
     // method-of-lines reference agrees with Waters & King to 2e-4 U at ε = 0, see analytical.rs).
     let c = case("cases/poiseuille_ptt.toml", &["time.end=3"]);
-    let Some(Reference::Line(mut line)) = Reference::for_case(&c) else { panic!("PTT reference") };
+    let Some(Reference::Line(mut line)) = reference_of(&c) else { panic!("PTT reference") };
     let u = line.channel.u0();
     let (samples, _) = run_centreline(&c, 20);
     let mut worst: Real = 0.0;
@@ -83,7 +84,7 @@ fn linear_ptt_transient_follows_the_line_reference() {
 fn newtonian_follows_the_series() {
     // Criterion: |u_p2 − u_series| ≤ 1 % of the steady value at every sample to νt/L² = 0.34.
     let c = case("cases/poiseuille_newtonian.toml", &["time.end=0.3"]);
-    let Some(Reference::Newtonian(series)) = Reference::for_case(&c) else { panic!("series") };
+    let Some(Reference::Newtonian(series)) = reference_of(&c) else { panic!("series") };
     let (samples, _) = run_centreline(&c, 10);
     let worst = samples
         .iter()
@@ -103,7 +104,7 @@ fn error_converges_at_an_observed_order() {
             "cases/poiseuille_oldroyd_b.toml",
             &["channel.length=0.24", &format!("discretisation.spacing={r0}"), "time.end=2"],
         );
-        let Some(Reference::OldroydB(wk)) = Reference::for_case(&c) else { panic!() };
+        let Some(Reference::OldroydB(wk)) = reference_of(&c) else { panic!() };
         let (samples, _) = run_centreline(&c, 10);
         samples.iter().map(|&(t, u)| (u - wk.oldroyd_b_u(0.5, t)).abs() / wk.u0()).fold(0.0, Real::max)
     };
@@ -134,7 +135,7 @@ fn mass_symmetry_and_thread_independence() {
 fn line_reference_is_reachable_from_a_case() {
     // The PTT case builds the method-of-lines reference with the case's physical parameters.
     let c = case("cases/poiseuille_ptt.toml", &[]);
-    let Some(Reference::Line(line)) = Reference::for_case(&c) else { panic!() };
+    let Some(Reference::Line(line)) = reference_of(&c) else { panic!() };
     let l: &LineReference = &line;
     assert!((l.channel.steady_u(0.5) - 0.1157654).abs() < 1e-6);
 }

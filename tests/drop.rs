@@ -47,7 +47,7 @@ fn free_fall_and_contact_follow_the_exact_solution() {
     // (The plate acts from 3h away, so the centroid has slowed by contact: 1.12 m/s at r₀ = 4e-4,
     // not the 1.2604 of a free fall to the plate.)
     let c = case("cases/drop_ptt.toml", &["discretisation.spacing=4e-4", "time.end=0.03"]);
-    let (r0, reach) = (c.discretisation.spacing, 3.0 * c.smoothing_length());
+    let (r0, reach) = (c.discretisation().spacing, 3.0 * c.smoothing_length());
     let mut solver = ptt_sph::scenario::build(&c);
     let w0 = value(&solver, "width");
     let mut free_steps = 0;
@@ -86,7 +86,7 @@ fn newtonian_drop_spreads_monotonically_with_a_convex_top() {
         assert!(w[1][1] >= w[0][1] - 1e-9, "width fell from {} to {} at t = {}", w[0][1], w[1][1], w[1][0]);
     }
     assert!(after.last().map(|s| s[1]).unwrap_or(0.0) > 1.5 * 0.02, "the drop did not spread");
-    let r0 = c.discretisation.spacing;
+    let r0 = c.discretisation().spacing;
     let s = &solver.state;
     let (x_lo, x_hi) =
         s.x.iter().fold((Real::INFINITY, Real::NEG_INFINITY), |(a, b), p| (a.min(p.x), b.max(p.x)));

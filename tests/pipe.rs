@@ -3,10 +3,11 @@
 //! all run R = 1, r₀ = 0.02 (50 rings across the radius), h = 0.9 r₀.
 
 use ptt_sph::analysis::pipe::Pipe;
-use ptt_sph::analysis::probes::{Reference, pipe_probes};
+use ptt_sph::analysis::probes::Reference;
 use ptt_sph::case::Case;
+use ptt_sph::run::reference_of;
 use ptt_sph::run::simulate;
-use ptt_sph::sph::{Real, Rheology, Solver};
+use ptt_sph::sph::{Real, Solver};
 use std::path::Path;
 
 fn case(file: &str, sets: &[&str]) -> Case {
@@ -16,22 +17,14 @@ fn case(file: &str, sets: &[&str]) -> Case {
 
 /// The Oldroyd-B or Newtonian case's exact solution (the probes' `u_p2_ref`).
 fn exact(c: &Case) -> Pipe {
-    let Some(Reference::Pipe(p)) = Reference::for_case(c) else { panic!("the pipe has an exact solution") };
+    let Some(Reference::Pipe(p)) = reference_of(c) else { panic!("the pipe has an exact solution") };
     *p
 }
 
 /// The pipe problem of any case (for the PTT steady state).
 fn pipe_of(c: &Case) -> Pipe {
-    let p = c.physics();
-    let ptt_sph::case::Geometry::Pipe(g) = c.geometry.clone() else { panic!("a pipe case") };
-    let rheology = Rheology {
-        model: c.constitutive(),
-        eta_s: p.eta_s,
-        eta_p: p.eta_p,
-        lambda: p.lambda,
-        epsilon: p.epsilon,
-    };
-    Pipe::new(g.radius, g.body_force, c.fluid.density, rheology)
+    let g = c.flow().as_any().downcast_ref::<ptt_sph::flow::pipe::Pipe>().expect("a pipe case");
+    Pipe::new(g.radius, g.body_force, c.fluid().density, c.rheology())
 }
 
 /// (t, u on the axis) every `every` steps, and the final solver.
@@ -39,7 +32,7 @@ fn run_centreline(c: &Case, every: u64) -> (Vec<(Real, Real)>, Solver) {
     let mut samples = vec![];
     let solver = simulate(c, |s| {
         if s.step % every == 0 {
-            samples.push((s.time, pipe_probes(s, 1.0, None).get("u_p2").expect("u_p2")));
+            samples.push((s.time, c.flow().probes(s, None).get("u_p2").expect("u_p2")));
         }
     })
     .expect("pipe run stays stable");
@@ -101,7 +94,7 @@ fn linear_ptt_pipe_transient_follows_the_line_reference() {
     // cylindrical method of lines agrees with the exact Oldroyd-B solution to 1.2e-4 U, see
     // analytical.rs).
     let c = case("cases/pipe_ptt.toml", &["time.end=3"]);
-    let Some(Reference::Line(mut line)) = Reference::for_case(&c) else { panic!("PTT pipe reference") };
+    let Some(Reference::Line(mut line)) = reference_of(&c) else { panic!("PTT pipe reference") };
     let u = pipe_of(&c).u0();
     let (samples, _) = run_centreline(&c, 20);
     let mut worst: Real = 0.0;
@@ -132,7 +125,7 @@ fn axis_conditions_hold_on_the_innermost_ring() {
         let (rr, tt) = (s.tau[i].y_axis.y, s.tau_hoop[i]);
         assert!((rr - tt).abs() < 1e-3 * wall, "τ_rr = {rr}, τ_θθ = {tt}");
     }
-    let on_axis = pipe_probes(&solver, 1.0, None).get("tau_xy_p2").expect("probe");
+    let on_axis = c.flow().probes(&solver, None).get("tau_xy_p2").expect("probe");
     assert!(on_axis.abs() < 1e-12 * wall, "τ_rz on the axis {on_axis}");
 }
 

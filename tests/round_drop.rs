@@ -83,7 +83,7 @@ fn the_spreading_round_drop_keeps_its_particles_apart() {
     // 500th step to t = 0.06 s (11.5 % at t = 0.05 s); weighted on r₀, as in the planar drop, a
     // third did (33.9 % at t = 0.05 s).
     let c = case(&["discretisation.spacing=4e-4", "time.end=0.06"]);
-    let r0 = c.discretisation.spacing;
+    let r0 = c.discretisation().spacing;
     let mut worst: Real = 0.0;
     simulate(&c, |s| {
         if s.step % 500 == 0 {

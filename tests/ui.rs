@@ -2,7 +2,6 @@
 
 use egui::accesskit::Role;
 use egui_kittest::{Harness, kittest::Queryable as _};
-use ptt_sph::analysis::probes;
 use ptt_sph::case::Case;
 use ptt_sph::render::{FrameSettings, Snapshot, render};
 use ptt_sph::run::simulate;
@@ -23,7 +22,7 @@ fn fixed_frame() -> (Case, Frame) {
     let mut samples = vec![];
     let solver = simulate(&case, |s| {
         if s.step % 20 == 0 {
-            samples.push(worker::sample(&case, s.time, &probes::probes(&case, s, None)));
+            samples.push(worker::sample(&case, s.time, &case.flow().probes(s, None)));
         }
     })
     .expect("stable");
@@ -169,8 +168,8 @@ fn the_solver_thread_refuses_an_invalid_parameter_and_keeps_running() {
     assert!(msg.contains("model.beta"), "{msg}");
     assert!(applied && advanced, "the valid change was not applied or the run stopped");
     let c = last_case.unwrap();
-    assert_eq!(c.model.beta, case.model.beta, "the refused β leaked into the run");
-    assert_eq!(c.model.epsilon, 0.3);
+    assert_eq!(c.model().beta, case.model().beta, "the refused β leaked into the run");
+    assert_eq!(c.model().epsilon, 0.3);
 }
 
 #[test]
@@ -183,12 +182,10 @@ fn the_symmetry_switch_loads_the_same_drop_as_a_round_one() {
     h.run();
     let sent: Vec<Command> = commands.try_iter().collect();
     let Some(Command::LoadCase(round)) = sent.last() else { panic!("no case loaded: {sent:?}") };
-    let (mut planar, _) = fixed_frame();
-    assert_eq!(round.geometry.as_drop().map(|d| d.symmetry), Some(ptt_sph::case::Symmetry::Axisymmetric));
-    if let Some(d) = planar.geometry.as_drop_mut() {
-        d.symmetry = ptt_sph::case::Symmetry::Axisymmetric;
-    }
-    assert_eq!(**round, planar, "only the symmetry may change");
+    let (planar, _) = fixed_frame();
+    assert!(round.flow().axisymmetric(), "the loaded drop is round");
+    let expected = planar.with_overrides(&["drop.symmetry=axisymmetric".into()]).expect("valid");
+    assert_eq!(**round, expected, "only the symmetry may change");
 }
 
 #[test]
@@ -310,18 +307,18 @@ fn after_a_restart_at_a_higher_epsilon_every_run_stays_inside_the_plots() {
     for run in app.previous.iter().chain([&app.current]) {
         for s in &run.samples {
             let inside = |v: f64, r: [f64; 2]| (r[0]..=r[1]).contains(&v);
+            // The drop's plotted columns: width, then the centroid velocity.
+            let (width, v) = (s.values[0].expect("width"), s.values[1].expect("vy"));
             assert!(
-                inside(s.t, wx) && inside(s.width, wy),
-                "{}: width {} at t = {} outside {wx:?} {wy:?}",
+                inside(s.t, wx) && inside(width, wy),
+                "{}: width {width} at t = {} outside {wx:?} {wy:?}",
                 run.label,
-                s.width,
                 s.t
             );
             assert!(
-                inside(s.t, vx) && inside(s.velocity, vy),
-                "{}: v {} at t = {} outside {vx:?} {vy:?}",
+                inside(s.t, vx) && inside(v, vy),
+                "{}: v {v} at t = {} outside {vx:?} {vy:?}",
                 run.label,
-                s.velocity,
                 s.t
             );
         }

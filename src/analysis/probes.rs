@@ -2,9 +2,8 @@
 
 use super::analytical::{Channel, LineReference, LineState};
 use super::pipe::Pipe;
-use crate::case::{Case, Geometry};
 use crate::sph::neighbours::NeighbourList;
-use crate::sph::{Constitutive, Image, Real, Rheology, Solver};
+use crate::sph::{Image, Real, Solver};
 use crate::team::Team;
 use glam::{DMat2, DVec2};
 
@@ -63,46 +62,6 @@ pub enum Reference {
 }
 
 impl Reference {
-    pub fn for_case(case: &Case) -> Option<Reference> {
-        let p = case.physics();
-        let rheology = Rheology {
-            model: case.constitutive(),
-            eta_s: p.eta_s,
-            eta_p: p.eta_p,
-            lambda: p.lambda,
-            epsilon: p.epsilon,
-        };
-        let g =
-            match &case.geometry {
-                Geometry::Channel(g) => g,
-                // No exact transient exists for PTT in a pipe: the cylindrical method of lines.
-                Geometry::Pipe(g) => {
-                    return Some(match case.constitutive() {
-                        Constitutive::Newtonian | Constitutive::OldroydB => Reference::Pipe(Box::new(
-                            Pipe::new(g.radius, g.body_force, case.fluid.density, rheology),
-                        )),
-                        _ => {
-                            let pipe = Channel {
-                                height: g.radius,
-                                body_force: g.body_force,
-                                density: case.fluid.density,
-                                rheology,
-                            };
-                            Reference::Line(Box::new(LineReference::pipe(pipe, 200)))
-                        }
-                    });
-                }
-                Geometry::Drop(_) => return None,
-            };
-        let channel =
-            Channel { height: g.height, body_force: g.body_force, density: case.fluid.density, rheology };
-        Some(match case.constitutive() {
-            Constitutive::Newtonian => Reference::Newtonian(channel),
-            Constitutive::OldroydB => Reference::OldroydB(channel),
-            _ => Reference::Line(Box::new(LineReference::new(channel, 200))),
-        })
-    }
-
     pub fn name(&self) -> &'static str {
         match self {
             Reference::Newtonian(_) => "Newtonian start-up series (Morris, Fox & Zhu 1997)",
@@ -164,19 +123,8 @@ impl ProbeRow {
     }
 }
 
-/// Channel probes at point 1 (y = L/4) and point 2 (centreline y = L/2).
-pub fn channel_probes(solver: &Solver, height: Real, reference: Option<&Reference>) -> ProbeRow {
-    line_probes(solver, 0.25 * height, 0.5 * height, reference)
-}
-
-/// Pipe probes with the channel's names: point 2 on the axis (r = 0), point 1 at r = R/2; there
-/// u is the axial velocity, v the radial one and τ_xy = τ_rz.
-pub fn pipe_probes(solver: &Solver, radius: Real, reference: Option<&Reference>) -> ProbeRow {
-    line_probes(solver, 0.5 * radius, 0.0, reference)
-}
-
 /// Probes at heights y₁ (point 1) and y₂ (point 2), each averaged along the periodic x.
-fn line_probes(solver: &Solver, y1: Real, y2: Real, reference: Option<&Reference>) -> ProbeRow {
+pub fn line_probes(solver: &Solver, y1: Real, y2: Real, reference: Option<&Reference>) -> ProbeRow {
     let mirrors = solver.mirrors();
     let (v2, tau2) = channel_line_average(solver, &mirrors, y2);
     let (_, tau1) = channel_line_average(solver, &mirrors, y1);
@@ -306,15 +254,6 @@ pub fn paired_fraction(solver: &Solver, distance: Real) -> Real {
         }
     }
     paired.iter().filter(|p| **p).count() as Real / x.len().max(1) as Real
-}
-
-/// The probes of whichever geometry the case has.
-pub fn probes(case: &Case, solver: &Solver, reference: Option<&Reference>) -> ProbeRow {
-    match &case.geometry {
-        Geometry::Channel(c) => channel_probes(solver, c.height, reference),
-        Geometry::Pipe(p) => pipe_probes(solver, p.radius, reference),
-        Geometry::Drop(_) => drop_probes(solver),
-    }
 }
 
 /// One channel profile: rows (y, u, τ_xy, τ_xx, τ_yy) at `n + 1` heights from wall to wall (a

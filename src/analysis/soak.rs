@@ -31,10 +31,7 @@ pub fn soak(
 ) -> anyhow::Result<()> {
     let sets = [overrides, &["time.end=1e9".to_string()]].concat();
     let case = Case::builtin("poiseuille_ptt", &sets)?;
-    let height = match &case.geometry {
-        crate::case::Geometry::Channel(c) => c.height,
-        _ => anyhow::bail!("the soak case must be a channel"),
-    };
+    let Some(height) = case.flow().profile_span() else { anyhow::bail!("the soak case must be a channel") };
     let mut run = Run::new(case);
     let m0 = run.solver.total_mass();
     let rho0 = run.solver.params.eos.rho0;

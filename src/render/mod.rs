@@ -5,7 +5,7 @@
 
 mod text;
 
-use crate::case::{Case, Geometry, Symmetry};
+use crate::case::Case;
 use crate::sph::{Constitutive, Real, Solver};
 use glam::{DMat2, DVec2};
 use image::{Rgba, RgbaImage};
@@ -38,7 +38,7 @@ impl Snapshot {
     /// simulated half r ≥ 0 and its mirror image (v_r and τ_rz reversed), with the axis marked.
     pub fn of(solver: &Solver, case: &Case) -> Self {
         let s = &solver.state;
-        let view = view_box(case);
+        let view = case.flow().view_box();
         let r0 = solver.params.spacing;
         // A wall without dummies (the pipe's, mirrors only) is drawn as a row of points on its line.
         let wall_points = |w: &crate::sph::Wall| -> Vec<DVec2> {
@@ -87,13 +87,12 @@ impl Snapshot {
 
 /// "name · model · ε = … We = … β = … Re = …".
 pub fn caption(case: &Case) -> String {
-    let m = &case.model;
-    let model = case.model.constitutive;
+    let m = case.model();
+    let model = m.constitutive;
     // An axisymmetric run says so after its name.
-    let name = match &case.geometry {
-        Geometry::Pipe(_) => format!("{} · axisymmetric", case.name),
-        Geometry::Drop(d) if d.symmetry == Symmetry::Axisymmetric => format!("{} · axisymmetric", case.name),
-        _ => case.name.clone(),
+    let name = match case.flow().axisymmetric() {
+        true => format!("{} · axisymmetric", case.name()),
+        false => case.name().to_string(),
     };
     match case.constitutive() {
         Constitutive::Newtonian => format!("{name} · {model} · Re = {}", m.re),
@@ -104,26 +103,6 @@ pub fn caption(case: &Case) -> String {
             m.beta,
             m.re
         ),
-    }
-}
-
-/// The world rectangle a case is shown in.
-pub fn view_box(case: &Case) -> (DVec2, DVec2) {
-    match &case.geometry {
-        Geometry::Channel(c) => {
-            let pad = 0.02 * c.height;
-            (DVec2::new(0.0, -pad), DVec2::new(c.length, c.height + pad))
-        }
-        // The whole diameter: the simulated half r = y ≥ 0 and its mirror image.
-        Geometry::Pipe(p) => {
-            let pad = 0.04 * p.radius;
-            (DVec2::new(0.0, -p.radius - pad), DVec2::new(p.length, p.radius + pad))
-        }
-        Geometry::Drop(d) => {
-            let top = d.centre[1] + 0.6 * d.diameter;
-            let half = (2.5 * d.diameter).max(0.7 * top);
-            (DVec2::new(d.centre[0] - half, -0.05 * top), DVec2::new(d.centre[0] + half, top))
-        }
     }
 }
 

@@ -1,7 +1,7 @@
 //! The explorer window: controls, the particle view (the shared renderer, as a texture), live plots.
 
 use super::worker::{Command, Event, Frame, ModelChange, RunStatus, Sample};
-use crate::case::{ArtificialStressForm, Case, Constitutive, Geometry, PairWeight, Symmetry};
+use crate::case::{ArtificialStressForm, Case, Constitutive, PairWeight};
 use crate::render::{self, Field, FrameSettings, Range, Snapshot};
 use crate::sph::Real;
 use egui_plot::{Legend, Line, Plot, PlotPoints, VLine};
@@ -26,8 +26,9 @@ pub struct Series {
 }
 
 impl Series {
-    fn points(&self, f: impl Fn(&Sample) -> Option<Real>) -> PlotPoints<'static> {
-        self.samples.iter().filter_map(|s| f(s).map(|v| [s.t, v])).collect()
+    /// The points of plotted column `k` ([`Sample::values`]).
+    fn points(&self, k: usize) -> PlotPoints<'static> {
+        self.samples.iter().filter_map(|s| s.values.get(k).copied().flatten().map(|v| [s.t, v])).collect()
     }
 }
 
@@ -105,7 +106,7 @@ struct Recording {
 /// The world rectangle that holds the fluid and the walls beside it (the plate under a drop),
 /// with a margin; the channel's and pipe's whole domain.
 fn fitted_view(s: &Snapshot, case: &Case) -> (DVec2, DVec2) {
-    if !matches!(case.geometry, Geometry::Drop(_)) || s.x.is_empty() {
+    if !case.flow().view_follows_fluid() || s.x.is_empty() {
         return s.view;
     }
     let (lo, hi) =
@@ -117,10 +118,15 @@ fn fitted_view(s: &Snapshot, case: &Case) -> (DVec2, DVec2) {
 }
 
 fn label_of(case: &Case) -> String {
-    let m = &case.model;
+    let m = &case.model();
     format!(
         "{} ε={} We={} β={} Re={} r₀={}",
-        m.constitutive, m.epsilon, m.we, m.beta, m.re, case.discretisation.spacing
+        m.constitutive,
+        m.epsilon,
+        m.we,
+        m.beta,
+        m.re,
+        case.discretisation().spacing
     )
 }
 
@@ -136,13 +142,13 @@ impl Explorer {
             frames,
             controls: Controls {
                 model: ModelChange::of(case),
-                spacing: case.discretisation.spacing,
+                spacing: case.discretisation().spacing,
                 steps_per_frame: 20,
                 field: Field::Speed,
                 auto_range: true,
                 range: (0.0, 1.0),
                 case_path: String::new(),
-                end_time: case.time.end,
+                end_time: case.time().end,
             },
             snapshot: None,
             case: Some(Arc::new(case.clone())),
@@ -196,7 +202,7 @@ impl Explorer {
                         self.current = Series { label: label_of(&frame.case), ..Series::default() };
                         self.fit = None;
                         self.reset_plots = true;
-                        self.controls.end_time = frame.case.time.end;
+                        self.controls.end_time = frame.case.time().end;
                     }
                     Event::Applied(t) => {
                         self.current.changes.push(*t);
@@ -424,7 +430,7 @@ impl Explorer {
                 self.load("pipe_ptt", &[]);
             }
         });
-        self.symmetry_ui(ui);
+        self.switches_ui(ui);
         ui.horizontal(|ui| {
             let mut chosen = None;
             egui::ComboBox::from_label("built-in case").selected_text("open…").show_ui(ui, |ui| {
@@ -475,7 +481,9 @@ impl Explorer {
             let p = c.physics();
             format!(
                 "U = {:.4} m/s, L = {:.4} m, ρ = {} kg/m³",
-                p.velocity_scale, p.length_scale, c.fluid.density
+                p.velocity_scale,
+                p.length_scale,
+                c.fluid().density
             )
         });
         let scales = scales.unwrap_or_default();
@@ -533,10 +541,7 @@ impl Explorer {
         }
         ui.heading("Resolution");
         let mut r0 = self.controls.spacing;
-        let (lo, hi) = match self.case.as_deref().map(|c| &c.geometry) {
-            Some(Geometry::Drop(_)) => (2e-4, 1.25e-3),
-            _ => (0.005, 0.05),
-        };
+        let (lo, hi) = self.case.as_deref().map_or((0.005, 0.05), |c| c.flow().spacing_range());
         ui.add(egui::Slider::new(&mut r0, lo..=hi).logarithmic(true).text("r₀ [m]"));
         if ui.button("Apply resolution (restarts)").clicked() {
             self.send(Command::SetSpacing(r0));
@@ -566,30 +571,29 @@ impl Explorer {
         }
     }
 
-    /// Planar / Axisymmetric for a drop: the same case as an endless cylinder or a round drop
-    /// (restarts it).
-    fn symmetry_ui(&mut self, ui: &mut egui::Ui) {
-        let Some(case) = self.case.as_deref() else { return };
-        let Some(drop) = case.geometry.as_drop() else { return };
-        let mut symmetry = drop.symmetry;
-        ui.horizontal(|ui| {
-            ui.label("drop");
-            ui.radio_value(&mut symmetry, Symmetry::Planar, "Planar")
-                .on_hover_text("A 2-D drop: an endless liquid cylinder (the seed's)");
-            ui.radio_value(&mut symmetry, Symmetry::Axisymmetric, "Axisymmetric")
-                .on_hover_text("A round drop, axisymmetric about its vertical axis (restarts)");
-        });
-        if symmetry != drop.symmetry {
-            let mut changed = case.clone();
-            if let Some(d) = changed.geometry.as_drop_mut() {
-                d.symmetry = symmetry;
-            }
-            match changed.validate() {
-                Ok(()) => {
-                    self.view = None;
-                    self.send(Command::LoadCase(Box::new(changed)));
+    /// The flow's switches (a drop's Planar / Axisymmetric): the same case with another value of
+    /// the key (restarts it).
+    fn switches_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(case) = self.case.clone() else { return };
+        let table = case.flow().to_table();
+        for switch in case.flow().switches() {
+            let field = switch.key.rsplit('.').next().unwrap_or(switch.key);
+            let now = table.get(field).and_then(|v| v.as_str()).unwrap_or_default().to_string();
+            let mut chosen = now.clone();
+            ui.horizontal(|ui| {
+                ui.label(switch.label);
+                for (value, text, tooltip) in switch.values {
+                    ui.radio_value(&mut chosen, value.to_string(), *text).on_hover_text(*tooltip);
                 }
-                Err(e) => self.message = Some((e.to_string(), true)),
+            });
+            if chosen != now {
+                match case.with_overrides(&[format!("{}={chosen}", switch.key)]) {
+                    Ok(changed) => {
+                        self.view = None;
+                        self.send(Command::LoadCase(Box::new(changed)));
+                    }
+                    Err(e) => self.message = Some((e.to_string(), true)),
+                }
             }
         }
     }
@@ -617,46 +621,39 @@ impl Explorer {
     }
 
     fn plots_ui(&mut self, ui: &mut egui::Ui) {
-        type Extract = fn(&Sample) -> Option<Real>;
-        let is_drop = matches!(self.case.as_deref().map(|c| &c.geometry), Some(Geometry::Drop(_)));
+        let Some(case) = self.case.clone() else { return };
+        let plots = case.flow().plots();
         let runs: Vec<&Series> = self.previous.iter().chain(std::iter::once(&self.current)).collect();
-        let height = (ui.available_height() / 2.0 - 20.0).max(80.0);
+        let height = (ui.available_height() / plots.len().max(1) as f32 - 20.0).max(80.0);
         let reset = std::mem::take(&mut self.reset_plots);
         let mut bounds = Vec::new();
-        let mut plot = |ui: &mut egui::Ui, id: &str, y: &str, lines: &[(&str, Extract)], reference: bool| {
-            ui.label(y);
-            let mut plot =
-                Plot::new(id.to_string()).height(height).legend(Legend::default()).x_axis_label("t [s]");
+        let mut column = 0;
+        for p in plots {
+            ui.label(p.label);
+            let mut plot = Plot::new(p.id).height(height).legend(Legend::default()).x_axis_label("t [s]");
             if reset {
                 plot = plot.reset();
             }
-            let shown = plot.show(ui, |p| {
+            let first = column;
+            let shown = plot.show(ui, |plot_ui| {
                 for s in &runs {
-                    for (suffix, f) in lines {
+                    for (k, (suffix, _)) in p.lines.iter().enumerate() {
                         let name =
                             if suffix.is_empty() { s.label.clone() } else { format!("{} {suffix}", s.label) };
-                        p.line(Line::new(name, s.points(f)));
+                        plot_ui.line(Line::new(name, s.points(first + k)));
                     }
                     for &t in &s.changes {
-                        p.vline(VLine::new("parameter change", t));
+                        plot_ui.vline(VLine::new("parameter change", t));
                     }
                 }
-                if reference {
-                    let exact = self.current.points(|s| s.velocity_ref);
-                    p.line(Line::new("analytical", exact).style(egui_plot::LineStyle::dashed_dense()));
+                if p.reference.is_some() {
+                    let exact = self.current.points(first + p.lines.len());
+                    plot_ui.line(Line::new("analytical", exact).style(egui_plot::LineStyle::dashed_dense()));
                 }
             });
+            column += p.lines.len() + usize::from(p.reference.is_some());
             let b = shown.transform.bounds();
             bounds.push(([b.min()[0], b.max()[0]], [b.min()[1], b.max()[1]]));
-        };
-        if is_drop {
-            plot(ui, "width", "drop width [m]", &[("", |s| Some(s.width))], false);
-            plot(ui, "velocity", "centroid velocity v [m/s]", &[("", |s| Some(s.velocity))], false);
-        } else {
-            plot(ui, "velocity", "u at point 2 [m/s]", &[("", |s| Some(s.velocity))], true);
-            let tau: [(&str, Extract); 2] =
-                [("point 1", |s| Some(s.tau_xy_p1)), ("point 2", |s| Some(s.tau_xy_p2))];
-            plot(ui, "tau", "τxy at points 1 and 2 [Pa]", &tau, false);
         }
         self.plot_bounds = bounds;
     }
@@ -741,7 +738,7 @@ impl Explorer {
         match Case::open(spec, &sets) {
             Ok(case) => {
                 self.controls.model = ModelChange::of(&case);
-                self.controls.spacing = case.discretisation.spacing;
+                self.controls.spacing = case.discretisation().spacing;
                 self.view = None;
                 self.send(Command::LoadCase(Box::new(case)));
             }
@@ -771,16 +768,16 @@ impl Explorer {
         });
     }
 
+    /// The plotted series of the current run: `t` and the plotted probe columns, named as in
+    /// `probes.csv`.
     fn save_csv(&mut self) {
-        let Some(dir) = self.ensure_out() else { return };
+        let (Some(dir), Some(case)) = (self.ensure_out(), self.case.clone()) else { return };
         let path = dir.join("probes.csv");
-        let mut text = String::from("t,width,velocity,velocity_ref,tau_xy_p1,tau_xy_p2\n");
+        let columns = crate::flow::plotted_columns(case.flow().plots());
+        let mut text = format!("t,{}\n", columns.join(","));
         for s in &self.current.samples {
-            let r = s.velocity_ref.map_or(String::new(), |v| format!("{v:.9e}"));
-            text += &format!(
-                "{:.9e},{:.9e},{:.9e},{r},{:.9e},{:.9e}\n",
-                s.t, s.width, s.velocity, s.tau_xy_p1, s.tau_xy_p2
-            );
+            let values = s.values.iter().map(|v| v.map_or(String::new(), |v| format!("{v:.9e}")));
+            text += &format!("{:.9e},{}\n", s.t, values.collect::<Vec<_>>().join(","));
         }
         self.message = Some(match crate::headless::write_atomic(&path, text.as_bytes()) {
             Ok(()) => (format!("saved {}", path.display()), false),
@@ -790,7 +787,7 @@ impl Explorer {
 
     fn save_case(&mut self) {
         let (Some(dir), Some(case)) = (self.ensure_out(), self.case.clone()) else { return };
-        let path = dir.join(format!("{}_explorer.toml", case.name));
+        let path = dir.join(format!("{}_explorer.toml", case.name()));
         let written = case
             .to_toml()
             .map_err(|e| anyhow::anyhow!("cannot write the case as TOML: {e}"))

@@ -3,7 +3,7 @@
 //! with `try_send`, and probe samples that could not be delivered travel with the next frame).
 
 use crate::analysis::probes::{ProbeRow, Reference};
-use crate::case::{ArtificialStressSpec, Case, Constitutive, Geometry};
+use crate::case::{ArtificialStressSpec, Case, CaseError, Constitutive};
 use crate::checkpoint::{Checkpoint, CheckpointError, RunProgress};
 use crate::render::Snapshot;
 use crate::run::{Advanced, Run};
@@ -27,29 +27,37 @@ pub struct ModelChange {
 
 impl ModelChange {
     pub fn of(case: &Case) -> Self {
-        let m = &case.model;
+        let m = case.model();
         Self {
             constitutive: m.constitutive,
             epsilon: m.epsilon,
             we: m.we,
             re: m.re,
             beta: m.beta,
-            artificial_stress: case.artificial_stress.clone(),
+            artificial_stress: case.artificial_stress().clone(),
         }
     }
 
     /// The case with this change applied, validated.
     pub fn apply_to(&self, case: &Case) -> Result<Case, crate::case::CaseError> {
-        let mut c = case.clone();
-        c.model.constitutive = self.constitutive;
-        c.model.epsilon = self.epsilon;
-        c.model.we = self.we;
-        c.model.re = self.re;
-        c.model.beta = self.beta;
-        c.artificial_stress = self.artificial_stress.clone();
-        c.validate()?;
-        Ok(c)
+        let a = &self.artificial_stress;
+        let sets = [
+            format!("model.constitutive={}", serde_name(&self.constitutive)),
+            format!("model.epsilon={}", self.epsilon),
+            format!("model.we={}", self.we),
+            format!("model.re={}", self.re),
+            format!("model.beta={}", self.beta),
+            format!("artificial_stress.form={}", a.form),
+            format!("artificial_stress.coefficient={}", a.coefficient),
+            format!("artificial_stress.pair_weight={}", a.pair_weight),
+        ];
+        case.with_overrides(&sets)
     }
+}
+
+/// The case-file word of an enum value (its serde name).
+fn serde_name(value: &impl serde::Serialize) -> String {
+    serde_json::to_value(value).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
 }
 
 /// UI → solver.
@@ -77,19 +85,12 @@ pub enum Command {
     LoadState(PathBuf),
 }
 
-/// One probe sample of the plots.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// One probe sample of the plots: the values of the flow's plotted columns
+/// ([`crate::flow::plotted_columns`]) at time `t`.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Sample {
     pub t: Real,
-    /// Drop width [m] (channel: 0).
-    pub width: Real,
-    /// Drop centroid velocity v_y, or channel u at point 2 [m/s].
-    pub velocity: Real,
-    /// Analytical/reference value of `velocity` where one exists.
-    pub velocity_ref: Option<Real>,
-    /// Channel τ_xy at points 1 and 2 [Pa].
-    pub tau_xy_p1: Real,
-    pub tau_xy_p2: Real,
+    pub values: Vec<Option<Real>>,
 }
 
 /// Something the UI should show once.
@@ -138,22 +139,8 @@ pub struct RunStatus {
 
 /// The plots' sample of a probe row taken at time `t`.
 pub fn sample(case: &Case, t: Real, row: &ProbeRow) -> Sample {
-    match &case.geometry {
-        Geometry::Drop(_) => Sample {
-            t,
-            width: row.get("width").unwrap_or_default(),
-            velocity: row.get("vy").unwrap_or_default(),
-            ..Sample::default()
-        },
-        Geometry::Channel(_) | Geometry::Pipe(_) => Sample {
-            t,
-            width: 0.0,
-            velocity: row.get("u_p2").unwrap_or_default(),
-            velocity_ref: row.get("u_p2_ref"),
-            tau_xy_p1: row.get("tau_xy_p1").unwrap_or_default(),
-            tau_xy_p2: row.get("tau_xy_p2").unwrap_or_default(),
-        },
-    }
+    let columns = crate::flow::plotted_columns(case.flow().plots());
+    Sample { t, values: columns.into_iter().map(|c| row.get(c)).collect() }
 }
 
 /// A run continued from a checkpoint file.
@@ -219,11 +206,12 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
             publish_now = true;
             // The case a command works on: the one about to start, else the running one.
             let current = fresh.as_ref().unwrap_or(&run.case).clone();
-            let mut start =
-                |c: Case, events: &mut Vec<Event>| match c.validate().and_then(|()| fits_explorer(&c)) {
-                    Ok(()) => fresh = Some(c),
-                    Err(e) => events.push(Event::Refused(e.to_string())),
-                };
+            let mut start = |c: Result<Case, CaseError>, events: &mut Vec<Event>| match c
+                .and_then(|c| fits_explorer(&c).map(|()| c))
+            {
+                Ok(c) => fresh = Some(c),
+                Err(e) => events.push(Event::Refused(e.to_string())),
+            };
             match cmd {
                 Command::SetModel(change) => match change.apply_to(&current) {
                     Ok(case) if fresh.is_some() => fresh = Some(case),
@@ -236,23 +224,17 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
                 Command::Pause => paused = true,
                 Command::Resume => paused = false,
                 Command::Step => single_step = true,
-                Command::Restart => start(current, &mut events),
-                Command::LoadCase(case) => start(*case, &mut events),
+                Command::Restart => start(Ok(current), &mut events),
+                Command::LoadCase(case) => start(Ok(*case), &mut events),
                 Command::SetSpacing(r0) => {
-                    let mut c = current;
-                    c.discretisation.spacing = r0;
-                    start(c, &mut events);
+                    start(current.with_overrides(&[format!("discretisation.spacing={r0}")]), &mut events)
                 }
                 Command::SetStepsPerFrame(n) => steps_per_frame = n.max(1),
-                Command::SetEndTime(t) => {
-                    let mut c = current;
-                    c.time.end = t;
-                    match c.validate() {
-                        Ok(()) if fresh.is_some() => fresh = Some(c),
-                        Ok(()) => run.case = c,
-                        Err(e) => events.push(Event::Refused(e.to_string())),
-                    }
-                }
+                Command::SetEndTime(t) => match current.with_overrides(&[format!("time.end={t}")]) {
+                    Ok(c) if fresh.is_some() => fresh = Some(c),
+                    Ok(c) => run.case = c,
+                    Err(e) => events.push(Event::Refused(e.to_string())),
+                },
                 Command::SaveState(path) => events.push(match save(&run, &path) {
                     Ok(()) => Event::Done(format!(
                         "saved the state at t = {:.5} s to {}",
@@ -292,7 +274,7 @@ fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, rep
         if steps > 0 && !run.finished() {
             let started = Instant::now();
             let ended = run.advance(u64::from(steps), |r| {
-                if r.due(r.case.output.probe_interval) {
+                if r.due(r.case.output().probe_interval) {
                     let row = r.probes();
                     pending.push(sample(&r.case, r.solver.time, &row));
                 }
@@ -344,7 +326,7 @@ pub fn fits_explorer(case: &Case) -> Result<(), crate::case::CaseError> {
     if n > MAX_EXPLORER_PARTICLES {
         return Err(crate::case::invalid(
             "discretisation.spacing",
-            case.discretisation.spacing,
+            case.discretisation().spacing,
             format!(
                 "about {n:.3e} particles; the explorer runs at most {MAX_EXPLORER_PARTICLES:.0e} (run it with --headless)"
             ),
