@@ -318,7 +318,7 @@ mod tests {
             format!("drop.centre=[{}, {}]", d1.centre[0], d1.centre[1]),
             format!("drop.velocity=[{}, {}]", d1.velocity[0], d1.velocity[1]),
             format!("model.re={}", m.re),
-            format!("model.we={}", m.we),
+            format!("model.we={}", m.we.unwrap()),
             format!("fluid.sound_speed={}", at_impact.fluid().sound_speed.unwrap()),
             format!("time.end={}", at_impact.time().end),
         ];

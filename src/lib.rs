@@ -13,6 +13,7 @@ pub mod figures;
 pub mod flow;
 pub mod headless;
 pub mod memory;
+pub mod models;
 pub mod render;
 pub mod run;
 pub mod scenario;

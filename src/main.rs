@@ -304,6 +304,7 @@ fn explorer_main(cli: &Cli) -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     };
+    warn(&case);
     if let Err(e) = ptt_sph::ui::worker::fits_explorer(&case) {
         eprintln!("error: {e}");
         return ExitCode::from(EXIT_INVALID);
@@ -346,6 +347,13 @@ fn export_case(name: &str, out: Option<&std::path::Path>, overwrite: bool) -> Ex
             eprintln!("error: --export-case {name}: cannot write {}: {e}", path.display());
             ExitCode::FAILURE
         }
+    }
+}
+
+/// The case's warnings (keys its model does not use) on stderr.
+fn warn(case: &Case) {
+    for w in case.warnings() {
+        eprintln!("warning: {w}");
     }
 }
 
@@ -394,6 +402,7 @@ fn headless_main(cli: &Cli) -> ExitCode {
             return ExitCode::from(EXIT_INVALID);
         }
     };
+    warn(&case);
     if let Err(e) = case.check_machine_memory() {
         eprintln!("error: {e}");
         return ExitCode::from(EXIT_INVALID);

@@ -17,7 +17,6 @@ fn headless(case: &str, out: &Path, extra: &[&str]) -> Output {
 fn invalid_values_exit_2_and_name_the_key() {
     let cases = [
         ("model.beta=1.5", "model.beta"),
-        ("model.epsilon=-0.1", "model.epsilon"),
         ("model.re=0", "model.re"),
         ("model.we=-1", "model.we"),
         ("discretisation.spacing=0", "discretisation.spacing"),
@@ -39,6 +38,10 @@ fn invalid_values_exit_2_and_name_the_key() {
         assert!(stderr(&o).contains(key), "--set {set}: message does not name {key}: {}", stderr(&o));
         assert!(!out.exists(), "--set {set}: wrote {}", out.display());
     }
+    // A model's own key is checked where the model reads it: PTT's ε.
+    let o = headless("cases/poiseuille_ptt.toml", &scratch("invalid_eps"), &["--set", "model.epsilon=-0.1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("model.epsilon"), "{}", stderr(&o));
     // Geometry errors of the drop.
     for (set, key) in
         [("drop.centre=[0.0, 0.005]", "drop.centre"), ("drop.centre=[0.3, 0.04]", "drop.centre")]
@@ -47,6 +50,19 @@ fn invalid_values_exit_2_and_name_the_key() {
         assert_eq!(o.status.code(), Some(2), "--set {set}");
         assert!(stderr(&o).contains(key), "--set {set}: {}", stderr(&o));
     }
+}
+
+#[test]
+fn a_key_the_model_does_not_use_is_a_warning_that_names_it() {
+    // PTT's ε given to Oldroyd-B: the run goes on (exit 0) and stderr names the key.
+    let out = scratch("unused_key");
+    let o = headless("poiseuille_oldroyd_b", &out, &["--end-time", "0.01", "--set", "model.epsilon=0.3"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: model.epsilon is not used by the Oldroyd-B model"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]

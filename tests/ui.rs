@@ -169,7 +169,7 @@ fn the_solver_thread_refuses_an_invalid_parameter_and_keeps_running() {
     assert!(applied && advanced, "the valid change was not applied or the run stopped");
     let c = last_case.unwrap();
     assert_eq!(c.model().beta, case.model().beta, "the refused β leaked into the run");
-    assert_eq!(c.model().epsilon, 0.3);
+    assert_eq!(c.model().epsilon, Some(0.3));
 }
 
 #[test]

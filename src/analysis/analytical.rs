@@ -2,7 +2,8 @@
 //!
 //! Channel 0 < y < L, no slip, fluid at rest and stress-free, body force F along x from t = 0.
 
-use crate::sph::{Constitutive, Real, Rheology};
+use crate::models::{Constitutive, Rheology};
+use crate::sph::Real;
 use std::f64::consts::PI;
 
 /// Parameters of a channel start-up problem in physical units.
@@ -90,7 +91,7 @@ impl Channel {
         if !r.has_polymer() {
             return 0.0;
         }
-        let a = 2.0 * r.epsilon * r.lambda.powi(2) * r.eta_s / r.eta_p.powi(3);
+        let a = 2.0 * r.epsilon() * r.lambda.powi(2) * r.eta_s / r.eta_p.powi(3);
         let b = self.eta() / r.eta_p;
         let mut tau = if a > 0.0 {
             // τ³ + pτ + q = 0 with p = b/a > 0, q = −T/a: τ = −2√(p/3) sinh(⅓ asinh(3q/(2p) √(3/p))).
@@ -308,7 +309,7 @@ pub fn seed_channel(model: Constitutive, re: Real, we: Real, beta: Real, epsilon
         height: 1.0,
         body_force: 1.0,
         density: 1.0,
-        rheology: Rheology { model, eta_s, eta_p, lambda: we / u, epsilon },
+        rheology: Rheology::of(model, eta_s, eta_p, we / u, epsilon),
     }
 }
 
@@ -349,7 +350,7 @@ mod tests {
         let ob = seed_channel(Constitutive::OldroydB, 0.1, 0.1, 0.1, 0.0);
         assert!((ob.steady_u(0.5) - 0.1118034).abs() < 1e-7);
         let r = ptt.rheology;
-        let a = 2.0 * r.epsilon * r.lambda.powi(2) * r.eta_s / r.eta_p.powi(3);
+        let a = 2.0 * r.epsilon() * r.lambda.powi(2) * r.eta_s / r.eta_p.powi(3);
         let b = (r.eta_s + r.eta_p) / r.eta_p;
         for y in [0.0, 0.1, 0.3, 0.5, 0.8] {
             let tau = ptt.steady_tau_xy(y);
@@ -374,8 +375,7 @@ mod tests {
         // axis (measured 1.2e-4 U at the overshoot, 1.3e-7 relative at t = 20).
         let pipe_of = |model, epsilon| {
             let eta = (1.0 / (4.0 * 0.1_f64)).sqrt();
-            let rheology =
-                Rheology { model, eta_s: 0.1 * eta, eta_p: 0.9 * eta, lambda: 0.1 * 4.0 * eta, epsilon };
+            let rheology = Rheology::of(model, 0.1 * eta, 0.9 * eta, 0.1 * 4.0 * eta, epsilon);
             Channel { height: 1.0, body_force: 1.0, density: 1.0, rheology }
         };
         let ob = pipe_of(Constitutive::OldroydB, 0.0);

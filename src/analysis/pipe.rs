@@ -5,7 +5,8 @@
 //! obeys ρλ₁ b″ + (ρ + λ₁η_s k²) b′ + ηk² b = ρF_n, k = α_n/R, F_n = 2F/(α_n J1(α_n)),
 //! b(0) = 0, b′(0) = F_n; a Newtonian fluid (λ₁ = 0) has ρ b′ + ηk² b = ρF_n.
 
-use crate::sph::{Real, Rheology};
+use crate::models::Rheology;
+use crate::sph::Real;
 use std::f64::consts::PI;
 
 /// Bessel functions J0 and J1 (Hankel's asymptotic series beyond x = 25, the trapezoidal rule on
@@ -125,7 +126,7 @@ impl Pipe {
         if !rh.has_polymer() {
             return 0.0;
         }
-        let a = 2.0 * rh.epsilon * rh.lambda.powi(2) * rh.eta_s / rh.eta_p.powi(3);
+        let a = 2.0 * rh.epsilon() * rh.lambda.powi(2) * rh.eta_s / rh.eta_p.powi(3);
         let b = self.eta() / rh.eta_p;
         let mut tau = t / b;
         for _ in 0..60 {
@@ -156,7 +157,7 @@ impl Pipe {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sph::Constitutive;
+    use crate::models::Constitutive;
 
     /// The reference file's pipe: R = F = ρ = 1, Re = We = β = 0.1.
     fn reference_pipe(model: Constitutive, epsilon: Real) -> Pipe {
@@ -164,7 +165,7 @@ mod tests {
         let u = 1.0 / (4.0 * eta);
         let (eta_s, eta_p) =
             if model == Constitutive::Newtonian { (eta, 0.0) } else { (0.1 * eta, 0.9 * eta) };
-        Pipe::new(1.0, 1.0, 1.0, Rheology { model, eta_s, eta_p, lambda: 0.1 / u, epsilon })
+        Pipe::new(1.0, 1.0, 1.0, Rheology::of(model, eta_s, eta_p, 0.1 / u, epsilon))
     }
 
     #[test]

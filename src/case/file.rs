@@ -2,10 +2,11 @@
 //! lookup in the registry of flows.
 
 use super::tables::{
-    ArtificialStressSpec, Discretisation, Fluid, GuardSpec, Model, Output, Time, Walls, no_artificial_stress,
+    ArtificialStressSpec, Discretisation, Fluid, GuardSpec, Output, Time, Walls, no_artificial_stress,
 };
 use super::{CaseError, invalid};
 use crate::flow::{FLOWS, Flow};
+use crate::models::ModelFile;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::Arc;
@@ -17,7 +18,7 @@ pub(super) struct CaseFile {
     pub name: String,
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub description: String,
-    pub model: Model,
+    pub model: ModelFile,
     pub fluid: Fluid,
     /// The flow's table, and any key the fields do not name (refused by [`CaseFile::take_flow`]).
     #[serde(flatten)]

@@ -10,15 +10,17 @@ mod physics;
 mod tables;
 
 use crate::flow::Flow;
+use crate::models::Rheology;
+pub use crate::models::{Constitutive, ModelFile};
 use crate::sph::Real;
-pub use crate::sph::{Constitutive, WallStress};
+pub use crate::sph::WallStress;
 use file::{CaseFile, apply_override};
 pub use physics::{Physics, TimeStepLimits};
 use std::path::Path;
 use std::sync::Arc;
 pub use tables::{
-    ArtificialStressForm, ArtificialStressSpec, Discretisation, Fluid, GuardSpec, Model, Output, PairWeight,
-    Time, Walls,
+    ArtificialStressForm, ArtificialStressSpec, Discretisation, Fluid, GuardSpec, Output, PairWeight, Time,
+    Walls,
 };
 pub(crate) use tables::{periodic_box, positive};
 
@@ -52,7 +54,7 @@ pub const MAX_PARTICLES: Real = 2e7;
 pub struct Case {
     name: String,
     description: String,
-    model: Model,
+    model: ModelFile,
     fluid: Fluid,
     flow: Arc<dyn Flow>,
     discretisation: Discretisation,
@@ -61,8 +63,11 @@ pub struct Case {
     time: Time,
     output: Output,
     guard: GuardSpec,
+    rheology: Rheology,
     physics: Physics,
     dt: Real,
+    /// What the case gives that its model does not use (see [`ModelFile::validate`]).
+    warnings: Vec<String>,
 }
 
 impl PartialEq for Case {
@@ -173,7 +178,10 @@ impl Case {
     }
 
     fn new(f: CaseFile, flow: Arc<dyn Flow>) -> Result<Case, CaseError> {
-        let physics = Physics::of(&f.model, &f.fluid, flow.scales(f.fluid.density, f.model.re));
+        let warnings = f.model.validate()?;
+        let scales = flow.scales(f.fluid.density, f.model.re);
+        let rheology = f.model.law(scales.eta, scales.length / scales.velocity);
+        let physics = Physics::of(&rheology, &f.fluid, scales);
         let mut case = Case {
             name: f.name,
             description: f.description,
@@ -186,8 +194,10 @@ impl Case {
             time: f.time,
             output: f.output,
             guard: f.guard,
+            rheology,
             physics,
             dt: 0.0,
+            warnings,
         };
         case.dt = case.time.dt.unwrap_or_else(|| case.time_step_limits().min());
         case.validate()?;
@@ -227,7 +237,7 @@ impl Case {
     }
 
     /// `[model]`: the rheology in the paper's dimensionless groups.
-    pub fn model(&self) -> &Model {
+    pub fn model(&self) -> &ModelFile {
         &self.model
     }
 
@@ -274,15 +284,13 @@ impl Case {
     }
 
     /// The rheology in physical units, as the solver and the reference solutions take it.
-    pub fn rheology(&self) -> crate::sph::Rheology {
-        let p = &self.physics;
-        crate::sph::Rheology {
-            model: self.constitutive(),
-            eta_s: p.eta_s,
-            eta_p: p.eta_p,
-            lambda: p.lambda,
-            epsilon: p.epsilon,
-        }
+    pub fn rheology(&self) -> Rheology {
+        self.rheology
+    }
+
+    /// The keys the case gives that its model does not use, as warnings to show.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     pub fn smoothing_length(&self) -> Real {
@@ -345,7 +353,6 @@ impl Case {
         if self.name.is_empty() || self.name.contains(['/', '\\']) {
             return Err(invalid("name", &self.name, "must be a non-empty name without path separators"));
         }
-        self.model.validate()?;
         self.fluid.validate()?;
         self.discretisation.validate()?;
         let r0 = self.discretisation.spacing;

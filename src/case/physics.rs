@@ -1,9 +1,10 @@
 //! Re, We, β, ε with ρ and the flow's scales → η, η_s, η_p, λ₁, c, p_b, and the time step's
 //! stability limits: the only place the dimensionless groups become physical values.
 
-use super::tables::{Fluid, Model};
+use super::tables::Fluid;
 use crate::flow::Scales;
-use crate::sph::{Constitutive, Real};
+use crate::models::Rheology;
+use crate::sph::Real;
 use serde::Serialize;
 
 /// Physical values derived from the dimensionless groups.
@@ -56,19 +57,12 @@ impl TimeStepLimits {
 }
 
 impl Physics {
-    /// The physical values of a fluid (`model`, `fluid`) in a flow with these `scales`.
-    pub(super) fn of(model: &Model, fluid: &Fluid, scales: Scales) -> Physics {
-        let m = model;
+    /// The physical values of a fluid (`rheology`, `fluid`) in a flow with these `scales`.
+    pub(super) fn of(rheology: &Rheology, fluid: &Fluid, scales: Scales) -> Physics {
         let rho = fluid.density;
         let Scales { velocity: u, length: l, eta, body_force: force, expected_max_speed: v_max, .. } = scales;
-        let (eta_s, eta_p) = match m.constitutive {
-            Constitutive::Newtonian => (eta, 0.0),
-            _ => (m.beta * eta, (1.0 - m.beta) * eta),
-        };
-        let epsilon = match m.constitutive {
-            Constitutive::PttLinear | Constitutive::PttExponential => m.epsilon,
-            _ => 0.0,
-        };
+        let Rheology { eta_s, eta_p, lambda, .. } = *rheology;
+        let epsilon = rheology.epsilon();
         // 1 % density criterion: c² ≥ max(V²/δ, νV/(Lδ), |F|L/δ), δ = 0.01 (Morris 1997).
         let delta = 0.01;
         let f_abs = (force[0].powi(2) + force[1].powi(2)).sqrt();
@@ -82,7 +76,7 @@ impl Physics {
             eta,
             eta_s,
             eta_p,
-            lambda: m.we * l / u,
+            lambda,
             epsilon,
             sound_speed: c,
             background_pressure: p_b,

@@ -3,22 +3,8 @@
 
 use super::{CaseError, invalid};
 pub use crate::sph::artificial_stress::PairWeight;
-use crate::sph::{Constitutive, Quintic, Real, WallStress};
+use crate::sph::{Quintic, Real, WallStress};
 use serde::{Deserialize, Serialize};
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Model {
-    pub constitutive: Constitutive,
-    /// PTT extensional parameter ε ≥ 0 (ignored by Oldroyd-B and Newtonian).
-    pub epsilon: Real,
-    /// Weissenberg number We = λ₁U/L > 0.
-    pub we: Real,
-    /// Reynolds number Re = ρUL/η > 0.
-    pub re: Real,
-    /// Viscosity ratio β = η_s/η in [0, 1] (a Newtonian fluid is all solvent).
-    pub beta: Real,
-}
 
 /// `[fluid]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -186,25 +172,6 @@ pub(crate) fn positive(key: &str, v: Real) -> Result<(), CaseError> {
 /// A finite value ≥ 0, with the reason a bad one is refused.
 pub(crate) fn non_negative(key: &str, v: Real, reason: &str) -> Result<(), CaseError> {
     if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(key, v, reason)) }
-}
-
-impl Model {
-    pub(super) fn validate(&self) -> Result<(), CaseError> {
-        non_negative("model.epsilon", self.epsilon, "must be ≥ 0")?;
-        positive("model.we", self.we)?;
-        positive("model.re", self.re)?;
-        if !(0.0..=1.0).contains(&self.beta) {
-            return Err(invalid("model.beta", self.beta, "must lie in [0, 1]"));
-        }
-        if self.beta == 0.0 && self.constitutive != Constitutive::Newtonian {
-            return Err(invalid(
-                "model.beta",
-                self.beta,
-                "must be > 0: the solver needs a solvent viscosity (η_s = βη)",
-            ));
-        }
-        Ok(())
-    }
 }
 
 impl Fluid {

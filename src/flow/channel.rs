@@ -5,8 +5,9 @@ use super::{Flow, Plot, Scales, Setup, table_of};
 use crate::analysis::analytical::{Channel as Exact, LineReference};
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::case::{CaseError, periodic_box};
+use crate::models::{Constitutive, Rheology};
 use crate::sph::walls::wall_row;
-use crate::sph::{Constitutive, PeriodicX, Real, Rheology, Solver, Wall};
+use crate::sph::{PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -85,7 +86,7 @@ impl Flow for Channel {
     /// where no analytical transient exists (PTT).
     fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
         let channel = Exact { height: self.height, body_force: self.body_force, density, rheology };
-        Some(match rheology.model {
+        Some(match rheology.model() {
             Constitutive::Newtonian => Reference::Newtonian(channel),
             Constitutive::OldroydB => Reference::OldroydB(channel),
             _ => Reference::Line(Box::new(LineReference::new(channel, 200))),

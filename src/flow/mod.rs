@@ -13,7 +13,8 @@ pub mod pipe;
 
 use crate::analysis::probes::{ProbeRow, Reference};
 use crate::case::CaseError;
-use crate::sph::{Axisymmetry, PeriodicX, Real, Rheology, Solver, Wall};
+use crate::models::Rheology;
+use crate::sph::{Axisymmetry, PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
 use std::any::Any;
 use std::sync::Arc;

@@ -7,7 +7,8 @@ use crate::analysis::analytical::{Channel as Line, LineReference};
 use crate::analysis::pipe::Pipe as Exact;
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::case::{CaseError, periodic_box};
-use crate::sph::{Axisymmetry, Constitutive, PeriodicX, Real, Rheology, Solver, Wall};
+use crate::models::{Constitutive, Rheology};
+use crate::sph::{Axisymmetry, PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -91,7 +92,7 @@ impl Flow for Pipe {
     /// The Bessel-mode sum of Waters & King's pipe case (Oldroyd-B, Newtonian); no exact transient
     /// exists for PTT in a pipe: the cylindrical method of lines.
     fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
-        Some(match rheology.model {
+        Some(match rheology.model() {
             Constitutive::Newtonian | Constitutive::OldroydB => {
                 Reference::Pipe(Box::new(Exact::new(self.radius, self.body_force, density, rheology)))
             }

@@ -6,7 +6,8 @@
 mod text;
 
 use crate::case::Case;
-use crate::sph::{Constitutive, Real, Solver};
+use crate::models::Constitutive;
+use crate::sph::{Real, Solver};
 use glam::{DMat2, DVec2};
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
@@ -99,8 +100,8 @@ pub fn caption(case: &Case) -> String {
         _ => format!(
             "{name} · {model} · ε = {} · We = {} · β = {} · Re = {}",
             case.physics().epsilon,
-            m.we,
-            m.beta,
+            m.we.unwrap_or_default(),
+            m.beta.unwrap_or_default(),
             m.re
         ),
     }

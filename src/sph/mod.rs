@@ -18,7 +18,6 @@
 
 pub mod artificial_stress;
 pub mod axisymmetric;
-pub mod constitutive;
 pub mod eos;
 pub mod equations;
 mod forces;
@@ -39,7 +38,6 @@ pub type Real = f64;
 
 pub use artificial_stress::ArtificialStress;
 pub use axisymmetric::Axisymmetry;
-pub use constitutive::{Constitutive, Rheology};
 pub use eos::Eos;
 pub use guard::{Divergence, Guard, Quantity};
 pub use kernel::Quintic;

@@ -3,12 +3,12 @@
 use super::Real;
 use super::artificial_stress::{ArtificialStress, PairWeight};
 use super::axisymmetric::Axisymmetry;
-use super::constitutive::Rheology;
 use super::eos::Eos;
 use super::guard::Guard;
 use super::kernel::Quintic;
 use super::neighbours::PeriodicX;
 use super::walls::Wall;
+use crate::models::Rheology;
 use glam::DVec2;
 
 /// The solver's fixed parameters: discretisation, fluid, boundaries and the time step.

@@ -8,12 +8,12 @@
 //! stable up to the acoustic time-step limit.
 
 use super::Real;
-use super::constitutive::Rheology;
 use super::guard::Flag;
 use super::neighbours::delta;
 use super::params::Params;
 use super::scratch::{LEAF, PairSums, leaves};
 use super::walls::Wall;
+use crate::models::Rheology;
 use crate::team::Team;
 use glam::{DMat2, DVec2};
 

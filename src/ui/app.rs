@@ -122,9 +122,9 @@ fn label_of(case: &Case) -> String {
     format!(
         "{} ε={} We={} β={} Re={} r₀={}",
         m.constitutive,
-        m.epsilon,
-        m.we,
-        m.beta,
+        m.epsilon.unwrap_or_default(),
+        m.we.unwrap_or_default(),
+        m.beta.unwrap_or_default(),
         m.re,
         case.discretisation().spacing
     )

@@ -30,10 +30,10 @@ impl ModelChange {
         let m = case.model();
         Self {
             constitutive: m.constitutive,
-            epsilon: m.epsilon,
-            we: m.we,
+            epsilon: m.epsilon.unwrap_or_default(),
+            we: m.we.unwrap_or_default(),
             re: m.re,
-            beta: m.beta,
+            beta: m.beta.unwrap_or_default(),
             artificial_stress: case.artificial_stress().clone(),
         }
     }
