@@ -211,7 +211,7 @@ fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
         }
         series.push(Curve::solid(format!("{key} = {}", p.value), t.xy("t", q)));
     }
-    headless::write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
+    crate::output::write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
     line_chart(
         &out.join("sweep.png"),
         &format!("{} — {key} sweep", first.case.name()),

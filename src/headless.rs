@@ -2,14 +2,14 @@
 
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::case::{Case, Physics, TimeStepLimits};
-use crate::checkpoint::{Checkpoint, RunProgress};
+use crate::output::checkpoint::{Checkpoint, RunProgress};
+use crate::output::vtk::VtkWriter;
+use crate::output::{CsvWriter, write_atomic};
 use crate::run::{Advanced, Run};
 use crate::sph::{Divergence, Indicators, Real};
-use crate::vtk::VtkWriter;
 use anyhow::Context;
 use serde::Serialize;
-use std::fs::{self, File};
-use std::io::Write;
+use std::fs;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -112,64 +112,6 @@ impl From<Indicators> for IndicatorsOut {
     }
 }
 
-/// A CSV file written row by row, each row whole on disk before the next: a killed run leaves
-/// whole rows, and a row that cannot be written (disk full, a file-size limit) is taken back, so
-/// the file keeps every row before it and no part of it.
-pub struct CsvWriter {
-    file: File,
-    path: PathBuf,
-    /// Bytes of whole rows written.
-    len: u64,
-    columns: usize,
-}
-
-impl CsvWriter {
-    /// Continues a file whose rows so far are `text` (header included): writes them, then appends.
-    pub fn resume(path: &Path, text: &str) -> anyhow::Result<Self> {
-        let columns = text.lines().next().map_or(0, |h| h.split(',').count());
-        let file = File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
-        let mut w = Self { file, path: path.to_path_buf(), len: 0, columns };
-        w.append(text)?;
-        Ok(w)
-    }
-
-    pub fn create(path: &Path, header: &[&str]) -> anyhow::Result<Self> {
-        let mut w = Self::resume(path, "")?;
-        w.columns = header.len();
-        w.append(&format!("{}\n", header.join(",")))?;
-        Ok(w)
-    }
-
-    pub fn row(&mut self, values: &[Real]) -> anyhow::Result<()> {
-        debug_assert_eq!(values.len(), self.columns);
-        let line: Vec<String> = values.iter().map(|v| format!("{v:.9e}")).collect();
-        self.append(&(line.join(",") + "\n"))
-    }
-
-    fn append(&mut self, text: &str) -> anyhow::Result<()> {
-        match self.file.write_all(text.as_bytes()) {
-            Ok(()) => {
-                self.len += text.len() as u64;
-                Ok(())
-            }
-            Err(e) => {
-                let _ = self.file.set_len(self.len); // take back the part of the row that got out
-                Err(anyhow::Error::new(e).context(format!("cannot write {}", self.path.display())))
-            }
-        }
-    }
-}
-
-/// Writes `contents` to `path` through a temporary file and a rename, so readers never see half a file.
-pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
-    let tmp = path.with_extension("tmp");
-    if let Err(e) = fs::write(&tmp, contents) {
-        let _ = fs::remove_file(&tmp);
-        return Err(anyhow::Error::new(e).context(format!("cannot write {}", path.display())));
-    }
-    fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
-}
-
 /// Checks the output folder before anything runs: creatable, writable, and not holding another
 /// case's results (unless `overwrite`).
 pub fn prepare_output(out: &Path, case_name: &str, overwrite: bool) -> anyhow::Result<()> {
@@ -239,7 +181,7 @@ pub fn run_from(
     let (mut run, resumed) = match start {
         Start::Initial => (Run::new(case.clone()), None),
         Start::Checkpoint(cp) => {
-            let (run, progress) = Run::resumed(case.clone(), *cp);
+            let (run, progress) = cp.resume(case.clone());
             (run, Some(progress))
         }
     };
@@ -273,7 +215,7 @@ pub fn run_from(
     let animation = match (&files.frames, opts.animate) {
         (Some(f), true) => {
             let path = opts.out.join("animation.png");
-            crate::render::write_animation(&f.paths(), &path).map_err(io)?;
+            crate::output::png::write_animation(&f.paths(), &path).map_err(io)?;
             Some(path)
         }
         _ => None,
@@ -330,7 +272,7 @@ struct Files {
     /// Profile times still due, earliest first.
     profile_times: Vec<Real>,
     next_profile: usize,
-    frames: Option<crate::render::FrameWriter>,
+    frames: Option<crate::output::png::FrameWriter>,
     frames_before: usize,
     vtk: Option<VtkWriter>,
     max_u_p2_error: Option<Real>,
@@ -365,7 +307,7 @@ impl Files {
         let frames_before = resumed.as_ref().map_or(0, |r| r.frames_written);
         let frames = match &opts.frames {
             Some(settings) => {
-                Some(crate::render::FrameWriter::resume(&out, settings.clone(), case, frames_before)?)
+                Some(crate::output::png::FrameWriter::resume(&out, settings.clone(), case, frames_before)?)
             }
             None => None,
         };

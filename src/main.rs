@@ -2,8 +2,8 @@
 
 use clap::Parser;
 use ptt_sph::case::Case;
-use ptt_sph::checkpoint::Checkpoint;
 use ptt_sph::headless::{self, RunError, RunOptions};
+use ptt_sph::output::checkpoint::Checkpoint;
 use ptt_sph::render::{Field, FrameSettings};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -200,7 +200,7 @@ fn sweep_main(
 }
 
 fn soak_main(steps: u64, every: u64, sets: &[String]) -> ExitCode {
-    let result = ptt_sph::analysis::soak::soak(sets, steps, every, |r| {
+    let result = ptt_sph::soak::soak(sets, steps, every, |r| {
         say!(
             "step={} t={:.3} mass_change={:.3e} mean_density_drift={:.3e} tau_xy_antisymmetry={:.3e} u_asymmetry={:.3e} max_v={:.3e}",
             r.step,

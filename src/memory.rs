@@ -3,7 +3,7 @@
 //! global allocator (the `ptt-sph` binary does); elsewhere the functions return `None`. Also the
 //! memory a run may use, against which a case is checked before it allocates.
 
-use crate::sph::Real;
+use crate::Real;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 

@@ -5,11 +5,11 @@
 //! tests and figures, the soak and the bench — is a closure called after each step by
 //! [`Run::advance`]; it asks [`Run::due`] whether an interval of simulated time has passed.
 
+use crate::analysis::analytical::LineState;
 use crate::analysis::probes::{ProbeRow, Reference};
 use crate::case::Case;
-use crate::checkpoint::{Checkpoint, RunProgress};
 use crate::scenario;
-use crate::sph::{Divergence, Real, Solver};
+use crate::sph::{Divergence, Real, SavedSolver, Solver};
 use std::ops::ControlFlow;
 
 /// A case's simulation in progress.
@@ -44,11 +44,15 @@ impl Run {
         Self { case, solver, reference, origin: (0, 0.0) }
     }
 
-    /// A run continued from `checkpoint` with `case` (checked against it or read from it), and the
-    /// state of the run loop that wrote it.
-    pub fn resumed(case: Case, checkpoint: Checkpoint) -> (Self, RunProgress) {
-        let (solver, reference, progress) = checkpoint.resume(&case);
-        (Self { case, solver, reference, origin: (0, 0.0) }, progress)
+    /// A run of `case` continued from a solver's saved values and, where the case has a
+    /// time-stepped reference, that reference's saved values.
+    pub fn resume(case: Case, saved: SavedSolver, reference_state: Option<LineState>) -> Self {
+        let mut reference = reference_of(&case);
+        if let Some(r) = reference.as_mut() {
+            r.restore(reference_state);
+        }
+        let solver = Solver::resume(scenario::params(&case), saved);
+        Self { case, solver, reference, origin: (0, 0.0) }
     }
 
     /// New parameters for the running simulation (rheology, artificial stress, end time; not the

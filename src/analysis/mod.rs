@@ -3,4 +3,3 @@
 pub mod analytical;
 pub mod pipe;
 pub mod probes;
-pub mod soak;

@@ -4,7 +4,7 @@
 use super::tables::{
     ArtificialStressSpec, Discretisation, Fluid, GuardSpec, Output, Time, Walls, no_artificial_stress,
 };
-use super::{CaseError, invalid};
+use crate::check::{CaseError, invalid};
 use crate::flow::{FLOWS, Flow};
 use crate::models::ModelFile;
 use serde::{Deserialize, Serialize};

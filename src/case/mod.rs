@@ -9,6 +9,8 @@ mod file;
 mod physics;
 mod tables;
 
+pub use crate::check::CaseError;
+use crate::check::invalid;
 use crate::flow::Flow;
 use crate::models::Rheology;
 pub use crate::models::{Constitutive, ModelFile};
@@ -22,28 +24,6 @@ pub use tables::{
     ArtificialStressForm, ArtificialStressSpec, Discretisation, Fluid, GuardSpec, Output, PairWeight, Time,
     Walls,
 };
-pub(crate) use tables::{periodic_box, positive};
-
-/// A user error in a case: which key, which value, and why it is refused.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum CaseError {
-    #[error("cannot read case file {path}: {reason}")]
-    Read { path: String, reason: String },
-    #[error("case file {path}: {message}")]
-    Parse { path: String, message: String },
-    #[error("--set {0}: expected KEY=VALUE, e.g. model.epsilon=0.1")]
-    SetSyntax(String),
-    /// A `--set KEY=VALUE` that the case file took without error made the case unreadable.
-    #[error("--set {set}: {message}")]
-    Override { set: String, message: String },
-    #[error("{key} = {value}: {reason}")]
-    Invalid { key: String, value: String, reason: String },
-}
-
-/// The error of a value out of its range: the key, the value and why.
-pub(crate) fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> CaseError {
-    CaseError::Invalid { key: key.into(), value: value.to_string(), reason: reason.into() }
-}
 
 /// The most fluid particles a case may ask for, whatever the machine.
 pub const MAX_PARTICLES: Real = 2e7;

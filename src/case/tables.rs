@@ -1,7 +1,7 @@
 //! The tables of a case file other than its flow's: what each key means, its default and its
 //! accepted range.
 
-use super::{CaseError, invalid};
+use crate::check::{CaseError, invalid, non_negative, positive};
 pub use crate::sph::artificial_stress::PairWeight;
 use crate::sph::{Quintic, Real, WallStress};
 use serde::{Deserialize, Serialize};
@@ -164,16 +164,6 @@ pub(super) fn no_artificial_stress() -> ArtificialStressSpec {
     }
 }
 
-/// A finite value > 0.
-pub(crate) fn positive(key: &str, v: Real) -> Result<(), CaseError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(key, v, "must be a finite number > 0")) }
-}
-
-/// A finite value ≥ 0, with the reason a bad one is refused.
-pub(crate) fn non_negative(key: &str, v: Real, reason: &str) -> Result<(), CaseError> {
-    if v.is_finite() && v >= 0.0 { Ok(()) } else { Err(invalid(key, v, reason)) }
-}
-
 impl Fluid {
     pub(super) fn validate(&self) -> Result<(), CaseError> {
         positive("fluid.density", self.density)?;
@@ -262,46 +252,4 @@ impl GuardSpec {
         }
         Ok(())
     }
-}
-
-/// Checks a periodic box (the channel, the pipe): positive sizes and force, a cross-section
-/// (`across`: the height or the radius) of at least 8 spacings, whole numbers of spacings, and a
-/// periodic length of at least twice the kernel support.
-pub(crate) fn periodic_box(
-    table: &str,
-    across: (&str, Real),
-    length: Real,
-    body_force: Real,
-    r0: Real,
-    support: Real,
-) -> Result<(), CaseError> {
-    let (across_name, across) = across;
-    positive(&format!("{table}.{across_name}"), across)?;
-    positive(&format!("{table}.length"), length)?;
-    positive(&format!("{table}.body_force"), body_force)?;
-    if across / r0 < 8.0 - 1e-9 {
-        return Err(invalid(
-            "discretisation.spacing",
-            r0,
-            format!("too coarse: the {table} {across_name} {across} needs at least 8 spacings"),
-        ));
-    }
-    for (name, len) in [(across_name, across), ("length", length)] {
-        let n = len / r0;
-        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
-            return Err(invalid(
-                &format!("{table}.{name}"),
-                len,
-                format!("must be a whole number of spacings (r0 = {r0}); it is {n:.4}"),
-            ));
-        }
-    }
-    if length < 2.0 * support {
-        return Err(invalid(
-            &format!("{table}.length"),
-            length,
-            format!("must be at least twice the kernel support 3h = {support:.4} m"),
-        ));
-    }
-    Ok(())
 }

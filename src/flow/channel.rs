@@ -1,10 +1,11 @@
 //! `[channel]`: planar Poiseuille start-up between walls at y = 0 and y = height, periodic in x
 //! (the seed's §4.1). Point 1 is y = L/4, point 2 the centreline.
 
+use super::periodic_box;
 use super::{Flow, Plot, Scales, Setup, table_of};
 use crate::analysis::analytical::{Channel as Exact, LineReference};
 use crate::analysis::probes::{self, ProbeRow, Reference};
-use crate::case::{CaseError, periodic_box};
+use crate::check::CaseError;
 use crate::models::{Constitutive, Rheology};
 use crate::sph::walls::wall_row;
 use crate::sph::{PeriodicX, Real, Solver, Wall};

@@ -3,7 +3,7 @@
 
 use super::{Flow, Plot, Scales, Setup, Switch, table_of};
 use crate::analysis::probes::{self, ProbeRow, Reference};
-use crate::case::{CaseError, invalid, positive};
+use crate::check::{CaseError, invalid, positive};
 use crate::sph::walls::wall_row;
 use crate::sph::{Axisymmetry, Real, Solver, Wall};
 use glam::DVec2;

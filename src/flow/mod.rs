@@ -12,7 +12,7 @@ pub mod drop;
 pub mod pipe;
 
 use crate::analysis::probes::{ProbeRow, Reference};
-use crate::case::CaseError;
+use crate::check::{CaseError, invalid, positive};
 use crate::models::Rheology;
 use crate::sph::{Axisymmetry, PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
@@ -184,3 +184,45 @@ pub(crate) const LINE_PLOTS: [Plot; 2] = [
         reference: None,
     },
 ];
+
+/// Checks a periodic box (the channel, the pipe): positive sizes and force, a cross-section
+/// (`across`: the height or the radius) of at least 8 spacings, whole numbers of spacings, and a
+/// periodic length of at least twice the kernel support.
+pub(crate) fn periodic_box(
+    table: &str,
+    across: (&str, Real),
+    length: Real,
+    body_force: Real,
+    r0: Real,
+    support: Real,
+) -> Result<(), CaseError> {
+    let (across_name, across) = across;
+    positive(&format!("{table}.{across_name}"), across)?;
+    positive(&format!("{table}.length"), length)?;
+    positive(&format!("{table}.body_force"), body_force)?;
+    if across / r0 < 8.0 - 1e-9 {
+        return Err(invalid(
+            "discretisation.spacing",
+            r0,
+            format!("too coarse: the {table} {across_name} {across} needs at least 8 spacings"),
+        ));
+    }
+    for (name, len) in [(across_name, across), ("length", length)] {
+        let n = len / r0;
+        if (n - n.round()).abs() > 1e-6 * n.max(1.0) {
+            return Err(invalid(
+                &format!("{table}.{name}"),
+                len,
+                format!("must be a whole number of spacings (r0 = {r0}); it is {n:.4}"),
+            ));
+        }
+    }
+    if length < 2.0 * support {
+        return Err(invalid(
+            &format!("{table}.length"),
+            length,
+            format!("must be at least twice the kernel support 3h = {support:.4} m"),
+        ));
+    }
+    Ok(())
+}

@@ -2,11 +2,12 @@
 //! meridian plane with the axis along x (z = x, r = y): the wall r = R is the line y = R. Probes
 //! keep the channel's names: point 2 on the axis, point 1 at r = R/2, τ_xy = τ_rz.
 
+use super::periodic_box;
 use super::{Flow, Plot, Scales, Setup, table_of};
 use crate::analysis::analytical::{Channel as Line, LineReference};
 use crate::analysis::pipe::Pipe as Exact;
 use crate::analysis::probes::{self, ProbeRow, Reference};
-use crate::case::{CaseError, periodic_box};
+use crate::check::CaseError;
 use crate::models::{Constitutive, Rheology};
 use crate::sph::{Axisymmetry, PeriodicX, Real, Solver, Wall};
 use glam::DVec2;

@@ -12,8 +12,8 @@ pub mod newtonian;
 pub mod oldroyd_b;
 pub mod ptt;
 
-use crate::case::{CaseError, invalid};
-use crate::sph::Real;
+use crate::Real;
+use crate::check::{CaseError, invalid};
 use glam::DMat2;
 use serde::{Deserialize, Serialize};
 

@@ -1,7 +1,7 @@
 //! The Newtonian fluid: no polymer, the whole viscosity the solvent's (η_s = η).
 
 use super::{Key, Law, ModelFile, Rheology, Unit};
-use crate::sph::Real;
+use crate::Real;
 
 /// The Newtonian model's unit.
 pub struct Newtonian;

@@ -2,7 +2,7 @@
 //! relaxation scaled by a factor f, is also PTT's ([`super::ptt`]).
 
 use super::{BETA, Key, Law, ModelFile, Rheology, Unit, WE, split};
-use crate::sph::Real;
+use crate::Real;
 use glam::DMat2;
 
 /// The Oldroyd-B model's unit.

@@ -2,7 +2,7 @@
 //! f = 1 + (ελ₁/η_p) tr τ (S8), or exponential, f = exp((ελ₁/η_p) tr τ). ε = 0 is Oldroyd-B.
 
 use super::{BETA, Constitutive, Key, Law, ModelFile, Rheology, Unit, WE, split};
-use crate::sph::Real;
+use crate::Real;
 
 /// PTT's extensional parameter ε.
 pub const EPSILON: Key = Key {
@@ -70,8 +70,8 @@ impl PttLaw {
 #[cfg(test)]
 mod tests {
     use super::{Kind, PttLaw};
+    use crate::Real;
     use crate::models::{Law, Rheology};
-    use crate::sph::Real;
     use glam::DMat2;
 
     /// A rheology of the given law with η_s = 0.1, η_p = 0.9, λ₁ = 0.5 (or the given values).

@@ -7,20 +7,11 @@
 use super::Real;
 use super::axisymmetric::Axisymmetry;
 use super::params::Params;
-use super::scratch::{LEAF, PairSums, Scratch, leaves};
+use super::scratch::{Images, LEAF, PairSums, Scratch, leaves};
 use super::state::FluidState;
 use super::walls::Wall;
 use crate::team::Team;
 use glam::{DMat2, DVec2};
-
-/// The images of the current neighbour lists.
-#[derive(Clone, Debug, Default)]
-pub(super) struct Images {
-    /// For each mirror: (fluid source, wall).
-    pub mirror_of: Vec<(usize, usize)>,
-    /// For each axis ghost: the particle it reflects (fluid, dummy or mirror). Empty in planar runs.
-    pub ghost_of: Vec<usize>,
-}
 
 impl Images {
     /// The mirrors of every fluid particle within `reach` of a wall and the ghosts of every

@@ -33,8 +33,7 @@ mod stages;
 mod state;
 pub mod walls;
 
-/// The solver's floating-point type.
-pub type Real = f64;
+pub use crate::Real;
 
 pub use artificial_stress::ArtificialStress;
 pub use axisymmetric::Axisymmetry;

@@ -2,7 +2,6 @@
 //! neighbour lists and the pair sums. Nothing here outlives a step except what the next one reuses.
 
 use super::Real;
-use super::layout::Images;
 use super::neighbours::NeighbourList;
 use glam::{DMat2, DVec2};
 
@@ -13,6 +12,15 @@ pub(super) const LEAF: usize = 256;
 /// `data` in runs of [`LEAF`], each with the index of its first element.
 pub(super) fn leaves<T>(data: &mut [T]) -> impl Iterator<Item = (usize, &mut [T])> {
     data.chunks_mut(LEAF).enumerate().map(|(c, run)| (c * LEAF, run))
+}
+
+/// The images of the current neighbour lists (`layout.rs` finds and places them).
+#[derive(Clone, Debug, Default)]
+pub(super) struct Images {
+    /// For each mirror: (fluid source, wall).
+    pub mirror_of: Vec<(usize, usize)>,
+    /// For each axis ghost: the particle it reflects (fluid, dummy or mirror). Empty in planar runs.
+    pub ghost_of: Vec<usize>,
 }
 
 /// Per-evaluation working memory for all particles (fluid, wall dummies, mirrors, axis ghosts).

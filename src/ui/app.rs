@@ -762,7 +762,7 @@ impl Explorer {
         let d = FrameSettings::default();
         let img = render::render(&s, &self.frame_settings(d.width, d.height));
         let path = dir.join(format!("frame_{:06}.png", s.step));
-        self.message = Some(match render::save_png_atomic(&img, &path) {
+        self.message = Some(match crate::output::png::save_png_atomic(&img, &path) {
             Ok(()) => (format!("saved {}", path.display()), false),
             Err(e) => (format!("cannot save {}: {e}", path.display()), true),
         });
@@ -779,7 +779,7 @@ impl Explorer {
             let values = s.values.iter().map(|v| v.map_or(String::new(), |v| format!("{v:.9e}")));
             text += &format!("{:.9e},{}\n", s.t, values.collect::<Vec<_>>().join(","));
         }
-        self.message = Some(match crate::headless::write_atomic(&path, text.as_bytes()) {
+        self.message = Some(match crate::output::write_atomic(&path, text.as_bytes()) {
             Ok(()) => (format!("saved {}", path.display()), false),
             Err(e) => (format!("{e:#}"), true),
         });
@@ -791,7 +791,7 @@ impl Explorer {
         let written = case
             .to_toml()
             .map_err(|e| anyhow::anyhow!("cannot write the case as TOML: {e}"))
-            .and_then(|text| crate::headless::write_atomic(&path, text.as_bytes()));
+            .and_then(|text| crate::output::write_atomic(&path, text.as_bytes()));
         self.message = Some(match written {
             Ok(()) => (format!("saved {} (run it with --headless)", path.display()), false),
             Err(e) => (format!("{e:#}"), true),
@@ -869,7 +869,7 @@ impl Explorer {
             }
             Some(r) => {
                 let path = r.dir.with_extension("png");
-                self.message = Some(match render::write_animation(&r.frames, &path) {
+                self.message = Some(match crate::output::png::write_animation(&r.frames, &path) {
                     Ok(()) => (format!("saved {} ({} frames)", path.display(), r.frames.len()), false),
                     Err(e) => (format!("{e:#}"), true),
                 });
@@ -888,7 +888,7 @@ impl Explorer {
         let img = render::render(&shown, &self.frame_settings(d.width, d.height));
         let Some(r) = self.recording.as_mut() else { return };
         let path = r.dir.join(format!("frame_{:06}.png", r.frames.len()));
-        match render::save_png_atomic(&img, &path) {
+        match crate::output::png::save_png_atomic(&img, &path) {
             Ok(()) => {
                 r.frames.push(path);
                 r.last_step = Some(step);

@@ -4,7 +4,7 @@
 
 use crate::analysis::probes::{ProbeRow, Reference};
 use crate::case::{ArtificialStressSpec, Case, CaseError, Constitutive};
-use crate::checkpoint::{Checkpoint, CheckpointError, RunProgress};
+use crate::output::checkpoint::{Checkpoint, CheckpointError, RunProgress};
 use crate::render::Snapshot;
 use crate::run::{Advanced, Run};
 use crate::sph::Real;
@@ -147,7 +147,7 @@ pub fn sample(case: &Case, t: Real, row: &ProbeRow) -> Sample {
 fn resumed(path: &Path) -> Result<Run, CheckpointError> {
     let checkpoint = Checkpoint::read(path)?;
     let case = checkpoint.case(path)?;
-    Ok(Run::resumed(case, checkpoint).0)
+    Ok(checkpoint.resume(case).0)
 }
 
 /// Writes the run's state as a checkpoint (no files of a headless run travel with it).
@@ -324,7 +324,7 @@ pub const MAX_EXPLORER_PARTICLES: Real = 2e5;
 pub fn fits_explorer(case: &Case) -> Result<(), crate::case::CaseError> {
     let n = case.fluid_particles();
     if n > MAX_EXPLORER_PARTICLES {
-        return Err(crate::case::invalid(
+        return Err(crate::check::invalid(
             "discretisation.spacing",
             case.discretisation().spacing,
             format!(

@@ -15,9 +15,8 @@
 //! A new field or a changed meaning raises the version; a file of another version is refused.
 
 use crate::analysis::analytical::LineState;
-use crate::analysis::probes::Reference;
 use crate::case::Case;
-use crate::scenario;
+use crate::run::Run;
 use crate::sph::{Real, SavedSolver, Solver};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -85,14 +84,11 @@ impl Checkpoint {
         })
     }
 
-    /// The solver and the reference it continues with, for `case` (checked with
-    /// [`Self::check_case`] or read from the checkpoint itself), and the run loop's state.
-    pub fn resume(self, case: &Case) -> (Solver, Option<Reference>, RunProgress) {
-        let mut reference = crate::run::reference_of(case);
-        if let Some(r) = reference.as_mut() {
-            r.restore(self.run.reference.clone());
-        }
-        (Solver::resume(scenario::params(case), self.solver), reference, self.run)
+    /// The run continued with `case` (checked with [`Self::check_case`] or read from the
+    /// checkpoint itself), and the run loop's state.
+    pub fn resume(self, case: Case) -> (Run, RunProgress) {
+        let run = Run::resume(case, self.solver, self.run.reference.clone());
+        (run, self.run)
     }
 
     /// The case it holds.
@@ -163,7 +159,7 @@ impl Checkpoint {
 
     /// Writes through a temporary file and a rename: a checkpoint on disk is always whole.
     pub fn write(&self, path: &Path) -> anyhow::Result<()> {
-        crate::headless::write_atomic(path, &self.to_bytes())
+        crate::output::write_atomic(path, &self.to_bytes())
     }
 
     pub fn read(path: &Path) -> Result<Self, CheckpointError> {

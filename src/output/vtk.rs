@@ -5,7 +5,7 @@
 //! and `vtkio` (the Rust crate for it) has had no release since 2021 and writes no `.pvd`.
 
 use crate::case::Case;
-use crate::headless::write_atomic;
+use crate::output::write_atomic;
 use crate::sph::{Real, Solver, WallStress};
 use anyhow::Context;
 use glam::{DMat2, DVec2};
