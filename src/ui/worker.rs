@@ -171,145 +171,220 @@ pub fn run(
     rayon::scope(|_| serve(case, commands, frames, repaint))
 }
 
-fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, repaint: impl Fn()) {
-    let mut run = Run::new(case);
-    let mut paused = false;
-    let mut diverged = false;
-    let mut steps_per_frame: u32 = 20;
-    let mut pending: Vec<Sample> = Vec::new();
-    let mut events = vec![Event::Started];
-    let mut rate = 0.0;
-    let mut publish_now = true;
-    loop {
-        // Commands: block briefly while idle, never while running.
-        let idle = paused || diverged;
-        let first = if idle {
+/// The solver thread's session: the run and what the UI has yet to be told of it.
+struct Session {
+    run: Run,
+    paused: bool,
+    diverged: bool,
+    steps_per_frame: u32,
+    /// One step asked for while paused.
+    single_step: bool,
+    /// Samples and events the UI has not received yet.
+    pending: Vec<Sample>,
+    events: Vec<Event>,
+    /// Solver steps per second of the last advance.
+    rate: Real,
+    /// Something changed since the last frame the UI received.
+    publish: bool,
+    /// The case a command of the current batch starts (built once, when the batch is done).
+    fresh: Option<Case>,
+}
+
+/// What the loop does after a command or a step: go on, or stop (the UI has hung up).
+enum Next {
+    GoOn,
+    Stop,
+}
+
+impl Session {
+    fn new(case: Case) -> Self {
+        Self {
+            run: Run::new(case),
+            paused: false,
+            diverged: false,
+            steps_per_frame: 20,
+            single_step: false,
+            pending: Vec::new(),
+            events: vec![Event::Started],
+            rate: 0.0,
+            publish: true,
+            fresh: None,
+        }
+    }
+
+    fn idle(&self) -> bool {
+        self.paused || self.diverged
+    }
+
+    /// The commands since the last look: block briefly while idle, never while running; `None`
+    /// when the UI has hung up.
+    fn receive(&self, commands: &Receiver<Command>) -> Option<Vec<Command>> {
+        let first = if self.idle() {
             match commands.recv_timeout(Duration::from_millis(50)) {
                 Ok(c) => Some(c),
                 Err(RecvTimeoutError::Timeout) => None,
-                Err(RecvTimeoutError::Disconnected) => return,
+                Err(RecvTimeoutError::Disconnected) => return None,
             }
         } else {
             match commands.try_recv() {
                 Ok(c) => Some(c),
                 Err(std::sync::mpsc::TryRecvError::Empty) => None,
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => return,
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => return None,
             }
         };
-        let mut single_step = false;
-        let batch: Vec<Command> =
-            first.into_iter().chain(std::iter::from_fn(|| commands.try_recv().ok())).collect();
-        // A run to start once the batch is read: however many restarts and loads a batch holds
-        // (a hand faster than the solver), one run is built.
-        let mut fresh: Option<Case> = None;
-        for cmd in superseded_dropped(batch) {
-            publish_now = true;
-            // The case a command works on: the one about to start, else the running one.
-            let current = fresh.as_ref().unwrap_or(&run.case).clone();
-            let mut start = |c: Result<Case, CaseError>, events: &mut Vec<Event>| match c
-                .and_then(|c| fits_explorer(&c).map(|()| c))
-            {
-                Ok(c) => fresh = Some(c),
-                Err(e) => events.push(Event::Refused(e.to_string())),
-            };
-            match cmd {
-                Command::SetModel(change) => match change.apply_to(&current) {
-                    Ok(case) if fresh.is_some() => fresh = Some(case),
-                    Ok(case) => {
-                        run.retune(case);
-                        events.push(Event::Applied(run.solver.time));
-                    }
-                    Err(e) => events.push(Event::Refused(e.to_string())),
-                },
-                Command::Pause => paused = true,
-                Command::Resume => paused = false,
-                Command::Step => single_step = true,
-                Command::Restart => start(Ok(current), &mut events),
-                Command::LoadCase(case) => start(Ok(*case), &mut events),
-                Command::SetSpacing(r0) => {
-                    start(current.with_overrides(&[format!("discretisation.spacing={r0}")]), &mut events)
-                }
-                Command::SetStepsPerFrame(n) => steps_per_frame = n.max(1),
-                Command::SetEndTime(t) => match current.with_overrides(&[format!("time.end={t}")]) {
-                    Ok(c) if fresh.is_some() => fresh = Some(c),
-                    Ok(c) => run.case = c,
-                    Err(e) => events.push(Event::Refused(e.to_string())),
-                },
-                Command::SaveState(path) => events.push(match save(&run, &path) {
+        Some(first.into_iter().chain(std::iter::from_fn(|| commands.try_recv().ok())).collect())
+    }
+
+    /// A batch of commands, one at a time; a run that one of them starts is built once, after
+    /// the last (a hand faster than the solver restarts one run, however many it asked for).
+    fn handle_batch(&mut self, batch: Vec<Command>) {
+        for command in superseded_dropped(batch) {
+            self.publish = true;
+            self.handle(command);
+        }
+        if let Some(case) = self.fresh.take() {
+            self.start(Run::new(case));
+        }
+    }
+
+    /// The case a command works on: the one about to start, else the running one.
+    fn current(&self) -> Case {
+        self.fresh.as_ref().unwrap_or(&self.run.case).clone()
+    }
+
+    /// A case to start once the batch is read, or the reason it is refused.
+    fn start_later(&mut self, case: Result<Case, CaseError>) {
+        match case.and_then(|c| fits_explorer(&c).map(|()| c)) {
+            Ok(c) => self.fresh = Some(c),
+            Err(e) => self.events.push(Event::Refused(e.to_string())),
+        }
+    }
+
+    /// A changed case for the running simulation (or for the one about to start).
+    fn change(&mut self, case: Result<Case, CaseError>, applied: impl FnOnce(&mut Self, Case)) {
+        match case {
+            Ok(case) if self.fresh.is_some() => self.fresh = Some(case),
+            Ok(case) => applied(self, case),
+            Err(e) => self.events.push(Event::Refused(e.to_string())),
+        }
+    }
+
+    fn handle(&mut self, command: Command) {
+        match command {
+            Command::SetModel(change) => self.change(change.apply_to(&self.current()), |s, case| {
+                s.run.retune(case);
+                s.events.push(Event::Applied(s.run.solver.time));
+            }),
+            Command::Pause => self.paused = true,
+            Command::Resume => self.paused = false,
+            Command::Step => self.single_step = true,
+            Command::Restart => self.start_later(Ok(self.current())),
+            Command::LoadCase(case) => self.start_later(Ok(*case)),
+            Command::SetSpacing(r0) => {
+                self.start_later(self.current().with_overrides(&[format!("discretisation.spacing={r0}")]))
+            }
+            Command::SetStepsPerFrame(n) => self.steps_per_frame = n.max(1),
+            Command::SetEndTime(t) => {
+                self.change(self.current().with_overrides(&[format!("time.end={t}")]), |s, c| s.run.case = c)
+            }
+            Command::SaveState(path) => {
+                let event = match save(&self.run, &path) {
                     Ok(()) => Event::Done(format!(
                         "saved the state at t = {:.5} s to {}",
-                        run.solver.time,
+                        self.run.solver.time,
                         path.display()
                     )),
                     Err(e) => Event::Refused(format!("{e:#}")),
-                }),
-                Command::LoadState(path) => match resumed(&path) {
-                    Ok(r) => {
-                        run = r;
-                        fresh = None;
-                        diverged = false;
-                        pending.clear();
-                        events.push(Event::Started);
-                        events.push(Event::Done(format!("continuing from {}", path.display())));
-                    }
-                    Err(e) => events.push(Event::Refused(e.to_string())),
-                },
+                };
+                self.events.push(event);
             }
-        }
-        if let Some(case) = fresh {
-            run = Run::new(case);
-            diverged = false;
-            pending.clear();
-            events.push(Event::Started);
-        }
-        let steps = if diverged {
-            0
-        } else if single_step {
-            1
-        } else if paused {
-            0
-        } else {
-            steps_per_frame
-        };
-        if steps > 0 && !run.finished() {
-            let started = Instant::now();
-            let ended = run.advance(u64::from(steps), |r| {
-                if r.due(r.case.output().probe_interval) {
-                    let row = r.probes();
-                    pending.push(sample(&r.case, r.solver.time, &row));
+            Command::LoadState(path) => match resumed(&path) {
+                Ok(run) => {
+                    self.fresh = None;
+                    self.start(run);
+                    self.events.push(Event::Done(format!("continuing from {}", path.display())));
                 }
-                ControlFlow::<()>::Continue(())
-            });
-            if let Advanced::Diverged(d) = ended {
-                diverged = true;
-                events.push(Event::Diverged(d.to_string()));
+                Err(e) => self.events.push(Event::Refused(e.to_string())),
+            },
+        }
+    }
+
+    /// Replaces the run with a new one.
+    fn start(&mut self, run: Run) {
+        self.run = run;
+        self.diverged = false;
+        self.pending.clear();
+        self.events.push(Event::Started);
+    }
+
+    /// The steps of this turn: one asked for, the frame's worth while running, none while paused,
+    /// diverged or finished; a finished run waits a little instead.
+    fn advance(&mut self) {
+        let steps = match (self.diverged, std::mem::take(&mut self.single_step), self.paused) {
+            (true, ..) => 0,
+            (false, true, _) => 1,
+            (false, false, true) => 0,
+            (false, false, false) => self.steps_per_frame,
+        };
+        if steps == 0 || self.run.finished() {
+            if !self.idle() {
+                std::thread::sleep(Duration::from_millis(20)); // finished: nothing to compute
             }
-            rate = steps as Real / started.elapsed().as_secs_f64().max(1e-9);
-            publish_now = true;
-        } else if !idle {
-            std::thread::sleep(Duration::from_millis(20)); // finished: nothing to compute
+            return;
         }
-        if !publish_now {
-            continue;
+        let started = Instant::now();
+        let pending = &mut self.pending;
+        let ended = self.run.advance(u64::from(steps), |r| {
+            if r.due(r.case.output().probe_interval) {
+                let row = r.probes();
+                pending.push(sample(&r.case, r.solver.time, &row));
+            }
+            ControlFlow::<()>::Continue(())
+        });
+        if let Advanced::Diverged(d) = ended {
+            self.diverged = true;
+            self.events.push(Event::Diverged(d.to_string()));
         }
+        self.rate = steps as Real / started.elapsed().as_secs_f64().max(1e-9);
+        self.publish = true;
+    }
+
+    /// Offers the UI a frame when something changed; what it has no room for waits for the next.
+    fn publish(&mut self, frames: &SyncSender<Frame>, repaint: &impl Fn()) -> Next {
+        if !self.publish {
+            return Next::GoOn;
+        }
+        let run = &self.run;
         let frame = Frame {
             snapshot: Arc::new(Snapshot::of(&run.solver, &run.case)),
             case: Arc::new(run.case.clone()),
-            samples: std::mem::take(&mut pending),
-            events: std::mem::take(&mut events),
-            status: status(&run, paused, diverged, rate),
+            samples: std::mem::take(&mut self.pending),
+            events: std::mem::take(&mut self.events),
+            status: status(run, self.paused, self.diverged, self.rate),
         };
         match frames.try_send(frame) {
             Ok(()) => {
-                publish_now = false;
+                self.publish = false;
                 repaint();
             }
             Err(TrySendError::Full(f)) => {
                 // The UI is behind: keep what it has not seen for the next frame.
-                pending = f.samples;
-                events = f.events;
+                self.pending = f.samples;
+                self.events = f.events;
             }
-            Err(TrySendError::Disconnected(_)) => return,
+            Err(TrySendError::Disconnected(_)) => return Next::Stop,
+        }
+        Next::GoOn
+    }
+}
+
+fn serve(case: Case, commands: Receiver<Command>, frames: SyncSender<Frame>, repaint: impl Fn()) {
+    let mut session = Session::new(case);
+    while let Some(batch) = session.receive(&commands) {
+        session.handle_batch(batch);
+        session.advance();
+        if let Next::Stop = session.publish(&frames, &repaint) {
+            return;
         }
     }
 }

@@ -1,0 +1,94 @@
+//! The rheology controls: the model, its parameters, the artificial stress, the derived values.
+
+use super::Explorer;
+use crate::case::{ArtificialStressForm, Constitutive, PairWeight};
+use crate::ui::worker::Command;
+
+impl Explorer {
+    /// The model, its parameters and the artificial stress; a change applies to the running simulation.
+    pub(super) fn rheology_ui(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Rheology");
+        let mut m = self.controls.model.clone();
+        egui::ComboBox::from_label("model").selected_text(m.constitutive.to_string()).show_ui(ui, |ui| {
+            for v in [
+                Constitutive::Newtonian,
+                Constitutive::OldroydB,
+                Constitutive::PttLinear,
+                Constitutive::PttExponential,
+            ] {
+                ui.selectable_value(&mut m.constitutive, v, v.to_string());
+            }
+        });
+        let scales = self.case.as_deref().map(|c| {
+            let p = c.physics();
+            format!(
+                "U = {:.4} m/s, L = {:.4} m, ρ = {} kg/m³",
+                p.velocity_scale,
+                p.length_scale,
+                c.fluid().density
+            )
+        });
+        let scales = scales.unwrap_or_default();
+        ui.add(egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"))
+            .on_hover_text("PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)");
+        ui.add(egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"))
+            .on_hover_text(format!("Weissenberg number We = λ₁U/L, with {scales}"));
+        ui.add(egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"))
+            .on_hover_text("viscosity ratio β = η_s/η, η = η_s + η_p");
+        ui.add(egui::Slider::new(&mut m.re, 0.01..=100.0).logarithmic(true).text("Re"))
+            .on_hover_text(format!("Reynolds number Re = ρUL/η, with {scales}"));
+        ui.label("artificial stress");
+        egui::ComboBox::from_label("form").selected_text(m.artificial_stress.form.to_string()).show_ui(
+            ui,
+            |ui| {
+                for v in [
+                    ArtificialStressForm::None,
+                    ArtificialStressForm::Monaghan,
+                    ArtificialStressForm::Principal,
+                    ArtificialStressForm::Component,
+                ] {
+                    ui.selectable_value(&mut m.artificial_stress.form, v, v.to_string());
+                }
+            },
+        );
+        ui.add(egui::Slider::new(&mut m.artificial_stress.coefficient, 0.0..=1.0).text("coefficient"));
+        egui::ComboBox::from_label("pairs")
+            .selected_text(m.artificial_stress.pair_weight.to_string())
+            .show_ui(ui, |ui| {
+                for v in [PairWeight::Excess, PairWeight::Seed] {
+                    ui.selectable_value(&mut m.artificial_stress.pair_weight, v, v.to_string());
+                }
+            })
+            .response
+            .on_hover_text(
+                "excess: only pairs closer than r₀ are pushed apart. seed: every pair, min(f, 1)⁴",
+            );
+        if m != self.controls.model {
+            self.controls.model = m.clone();
+            self.send(Command::SetModel(m));
+        }
+        self.derived_ui(ui);
+    }
+
+    /// η_s, η_p, λ₁ and the dt limits the controls imply.
+    pub(super) fn derived_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(case) = self.case.as_deref() else { return };
+        match self.controls.model.apply_to(case) {
+            Ok(c) => {
+                let p = c.physics();
+                let l = c.time_step_limits();
+                ui.label(format!(
+                    "η_s = {:.4} Pa·s   η_p = {:.4} Pa·s   λ₁ = {:.4} s",
+                    p.eta_s, p.eta_p, p.lambda
+                ));
+                ui.label(format!(
+                    "dt limits: acoustic {:.2e}, viscous {:.2e}, elastic {:.2e} s",
+                    l.acoustic, l.viscous, l.elastic
+                ));
+            }
+            Err(e) => {
+                ui.colored_label(egui::Color32::LIGHT_RED, e.to_string());
+            }
+        }
+    }
+}

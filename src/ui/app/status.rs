@@ -1,0 +1,32 @@
+//! The status bar: time, step, Δt, particles, speed, Mach number, the share of each stage.
+
+use super::Explorer;
+
+impl Explorer {
+    pub(super) fn status_ui(&mut self, ui: &mut egui::Ui) {
+        let s = &self.status;
+        let stages: Vec<String> = s.stages.iter().map(|(n, f)| format!("{n} {:.0}%", 100.0 * f)).collect();
+        ui.horizontal_wrapped(|ui| {
+            ui.label(format!(
+                "t = {:.5} s   step {}   dt = {:.3e} s   {} particles   {:.0} steps/s   Ma = {:.3}   UI {:.1} ms{}",
+                s.time,
+                s.step,
+                s.dt,
+                s.particles,
+                s.steps_per_s,
+                s.mach,
+                self.ui_ms,
+                if s.diverged {
+                    "   DIVERGED"
+                } else if s.finished {
+                    "   finished (raise the end time to go on)"
+                } else if s.paused {
+                    "   paused"
+                } else {
+                    ""
+                }
+            ));
+            ui.label(stages.join("  "));
+        });
+    }
+}
