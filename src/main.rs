@@ -216,7 +216,9 @@ fn soak_main(steps: u64, every: u64, sets: &[String]) -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: soak: {e:#}");
-            ExitCode::from(EXIT_DIVERGED)
+            // A bad --set is the user's input, as in headless; anything else is the run diverging.
+            let invalid = e.downcast_ref::<ptt_sph::case::CaseError>().is_some();
+            ExitCode::from(if invalid { EXIT_INVALID } else { EXIT_DIVERGED })
         }
     }
 }

@@ -42,6 +42,10 @@ fn invalid_values_exit_2_and_name_the_key() {
     let o = headless("cases/poiseuille_ptt.toml", &scratch("invalid_eps"), &["--set", "model.epsilon=-0.1"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("model.epsilon"), "{}", stderr(&o));
+    // The soak reads its --set like headless does.
+    let o = bin().args(["soak", "--steps", "1", "--set", "time.dt=0"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "soak: {}", stderr(&o));
+    assert!(stderr(&o).contains("time.dt"), "soak: {}", stderr(&o));
     // Geometry errors of the drop.
     for (set, key) in
         [("drop.centre=[0.0, 0.005]", "drop.centre"), ("drop.centre=[0.3, 0.04]", "drop.centre")]
