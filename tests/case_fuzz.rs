@@ -91,7 +91,14 @@ proptest! {
                 let p = case.physics();
                 prop_assert!(p.eta.is_finite() && p.sound_speed.is_finite() && case.dt() > 0.0);
             }
-            Err(e) => prop_assert!(!e.to_string().is_empty()),
+            // A refusal points at what to fix: one of the edited keys, by its last name at least, or, for a
+            // time step that underflows (set by several keys at once), each stability limit's value.
+            Err(e) => {
+                let m = e.to_string();
+                let names_key = edits.iter().any(|(k, _)| m.contains(k.rsplit('.').next().unwrap()));
+                let named = names_key || m.contains("no usable time step: the stability limits");
+                prop_assert!(named, "{m} names none of {sets:?}");
+            }
         }
     }
 

@@ -352,7 +352,16 @@ impl Case {
         let dt = self.dt();
         if !(dt.is_finite() && dt > 0.0) {
             let key = if self.time.dt.is_some() { "time.dt" } else { "discretisation.spacing" };
-            return Err(invalid(key, dt, "gives no usable time step (the stability limits underflow)"));
+            let l = self.time_step_limits();
+            return Err(invalid(
+                key,
+                dt,
+                format!(
+                    "gives no usable time step: the stability limits underflow (acoustic {:.1e} s, viscous {:.1e} s, \
+                     body force {:.1e} s, relaxation {:.1e} s, elastic {:.1e} s); check the flow's speed and force scales",
+                    l.acoustic, l.viscous, l.body_force, l.relaxation, l.elastic
+                ),
+            ));
         }
         Ok(())
     }

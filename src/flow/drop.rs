@@ -100,7 +100,7 @@ impl Flow for Drop {
             return Err(invalid(
                 "drop.centre",
                 format!("{:?}", self.centre),
-                "the drop must start above the plate (centre y − D/2 ≥ r0)",
+                "the drop must start above the plate: drop.centre y − drop.diameter/2 ≥ r0",
             ));
         }
         if self.round() && (self.centre[0] != 0.0 || self.velocity[0] != 0.0) {
@@ -117,7 +117,10 @@ impl Flow for Drop {
             return Err(invalid(
                 "drop.centre",
                 format!("{:?}", self.centre),
-                format!("the drop does not fit over the plate |x| ≤ {}", self.plate_half_width),
+                format!(
+                    "the drop (drop.diameter {}) does not fit over the plate |x| ≤ {} (drop.plate_half_width)",
+                    self.diameter, self.plate_half_width
+                ),
             ));
         }
         Ok(())
