@@ -251,8 +251,13 @@ fn the_view_fits_the_fluid_with_a_margin() {
 
 /// An explorer on a live solver thread; returns it with the thread's handle.
 fn live(sets: &[&str]) -> (Harness<'static, Explorer>, std::thread::JoinHandle<()>) {
+    live_case("cases/drop_ptt.toml", sets)
+}
+
+/// The explorer on case file `path` with `sets`, its solver on a thread of its own.
+fn live_case(path: &str, sets: &[&str]) -> (Harness<'static, Explorer>, std::thread::JoinHandle<()>) {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let case = Case::load(Path::new("cases/drop_ptt.toml"), &sets).expect("valid case");
+    let case = Case::load(Path::new(path), &sets).expect("valid case");
     let (command_tx, command_rx) = mpsc::channel();
     let (frame_tx, frame_rx) = mpsc::sync_channel(4);
     let worker_case = case.clone();
@@ -283,6 +288,50 @@ fn close(h: Harness<'static, Explorer>, thread: std::thread::JoinHandle<()>) {
     thread.join().unwrap();
 }
 
+/// Every sample of every run lies inside the drop's two plots (width, then centroid velocity).
+fn assert_runs_inside_plots(app: &Explorer) {
+    let [(wx, wy), (vx, vy)] = [app.plot_bounds[0], app.plot_bounds[1]];
+    for run in app.previous.iter().chain([&app.current]) {
+        for s in &run.samples {
+            let inside = |v: f64, r: [f64; 2]| (r[0]..=r[1]).contains(&v);
+            let (width, v) = (s.values[0].expect("width"), s.values[1].expect("vy"));
+            assert!(
+                inside(s.t, wx) && inside(width, wy),
+                "{}: width {width} at t = {} outside {wx:?} {wy:?}",
+                run.label,
+                s.t
+            );
+            assert!(
+                inside(s.t, vx) && inside(v, vy),
+                "{}: v {v} at t = {} outside {vx:?} {vy:?}",
+                run.label,
+                s.t
+            );
+        }
+    }
+}
+
+#[test]
+fn the_round_drop_width_peak_stays_inside_its_plot() {
+    // Seen under Xvfb: the round drop's width peak (0.0347 m at t ≈ 0.078 s) ran off the top.
+    let (mut h, thread) =
+        live_case("cases/drop_axisymmetric.toml", &["discretisation.spacing=4e-4", "time.end=0.08"]);
+    until(&mut h, "the run to end", |a| a.status().finished);
+    for _ in 0..3 {
+        h.run(); // the plots take in the last samples
+    }
+    let app = h.state();
+    assert_runs_inside_plots(app);
+    let peak = app.current.samples.iter().filter_map(|s| s.values[0]).fold(0.0, f64::max);
+    assert!(peak > 0.034, "the peak {peak} m");
+    assert!(
+        peak < app.legend_floors[0],
+        "the peak {peak} m reaches the legend's band from {}",
+        app.legend_floors[0]
+    );
+    close(h, thread);
+}
+
 #[test]
 fn after_a_restart_at_a_higher_epsilon_every_run_stays_inside_the_plots() {
     let (mut h, thread) = live(&["discretisation.spacing=8e-4", "time.end=0.034"]);
@@ -303,26 +352,7 @@ fn after_a_restart_at_a_higher_epsilon_every_run_stays_inside_the_plots() {
     }
     let app = h.state();
     assert_eq!(app.previous.len(), 1);
-    let [(wx, wy), (vx, vy)] = [app.plot_bounds[0], app.plot_bounds[1]];
-    for run in app.previous.iter().chain([&app.current]) {
-        for s in &run.samples {
-            let inside = |v: f64, r: [f64; 2]| (r[0]..=r[1]).contains(&v);
-            // The drop's plotted columns: width, then the centroid velocity.
-            let (width, v) = (s.values[0].expect("width"), s.values[1].expect("vy"));
-            assert!(
-                inside(s.t, wx) && inside(width, wy),
-                "{}: width {width} at t = {} outside {wx:?} {wy:?}",
-                run.label,
-                s.t
-            );
-            assert!(
-                inside(s.t, vx) && inside(v, vy),
-                "{}: v {v} at t = {} outside {vx:?} {vy:?}",
-                run.label,
-                s.t
-            );
-        }
-    }
+    assert_runs_inside_plots(app);
     assert!(app.current.label.contains("ε=0.75"), "{}", app.current.label);
     close(h, thread);
 }

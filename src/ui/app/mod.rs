@@ -83,6 +83,8 @@ pub struct Explorer {
     reset_plots: bool,
     /// The plots' bounds as last drawn (x, y ranges), for tests.
     pub plot_bounds: Vec<([Real; 2], [Real; 2])>,
+    /// Each plot's value where its legend's band begins, which the data should stay below.
+    pub legend_floors: Vec<Real>,
     /// Frames being recorded into an animation.
     recording: Option<Recording>,
     /// A native file dialog open on its own thread, and what its answer is for.
@@ -173,6 +175,7 @@ impl Explorer {
             fit: None,
             reset_plots: false,
             plot_bounds: Vec::new(),
+            legend_floors: Vec::new(),
             recording: None,
             dialog: None,
             texture: None,
