@@ -24,7 +24,11 @@ impl Explorer {
             let columns = first..first + p.lines.len() + usize::from(p.reference.is_some());
             let (lo, hi) = runs
                 .iter()
-                .flat_map(|s| s.samples.iter().flat_map(|x| x.values.get(columns.clone()).unwrap_or_default().iter().flatten()))
+                .flat_map(|s| {
+                    s.samples
+                        .iter()
+                        .flat_map(|x| x.values.get(columns.clone()).unwrap_or_default().iter().flatten())
+                })
                 .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
             // Headroom above the data for the legend, which sits over the top of the plot.
             let rows = runs.len() * p.lines.len() + usize::from(p.reference.is_some());
