@@ -1,5 +1,6 @@
 //! Screenshot-diff tests of the renderer: fixed states against references in `screenshots/`.
-//! `UPDATE_SNAPSHOTS=1 cargo test --release` rewrites the references (egui_kittest's convention).
+//! `UPDATE_SNAPSHOTS=1 cargo test --release` rewrites the references that differ (egui_kittest's
+//! convention), except under CI, where it is ignored and a difference fails.
 //! On failure the new image and a diff image are written next to the reference.
 
 use image::{Rgba, RgbaImage};
@@ -57,8 +58,10 @@ fn check(name: &str, img: &RgbaImage) -> Result<(), String> {
     if ok {
         return Ok(());
     }
-    if update {
+    // Under CI a reference is never rewritten: a stray UPDATE_SNAPSHOTS there would pass every check.
+    if update && std::env::var_os("CI").is_none() {
         img.save(&reference).map_err(|e| e.to_string())?;
+        eprintln!("{name}: reference rewritten ({})", reference.display());
         return Ok(());
     }
     let new = reference.with_extension("new.png");
