@@ -38,9 +38,14 @@ pub struct Series {
 }
 
 impl Series {
-    /// The points of plotted column `k` ([`Sample::values`]).
+    /// The (t, value) pairs of plotted column `k` ([`Sample::values`]).
+    fn column(&self, k: usize) -> impl Iterator<Item = [Real; 2]> + '_ {
+        self.samples.iter().filter_map(move |s| s.values.get(k).copied().flatten().map(|v| [s.t, v]))
+    }
+
+    /// The points of plotted column `k`.
     fn points(&self, k: usize) -> PlotPoints<'static> {
-        self.samples.iter().filter_map(|s| s.values.get(k).copied().flatten().map(|v| [s.t, v])).collect()
+        self.column(k).collect()
     }
 }
 

@@ -24,12 +24,8 @@ impl Explorer {
             let columns = first..first + p.lines.len() + usize::from(p.reference.is_some());
             let (lo, hi) = runs
                 .iter()
-                .flat_map(|s| {
-                    s.samples
-                        .iter()
-                        .flat_map(|x| x.values.get(columns.clone()).unwrap_or_default().iter().flatten())
-                })
-                .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+                .flat_map(|s| columns.clone().flat_map(|k| s.column(k)))
+                .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), [_, v]| (lo.min(v), hi.max(v)));
             // Headroom above the data for the legend, which sits over the top of the plot.
             let rows = runs.len() * p.lines.len() + usize::from(p.reference.is_some());
             let band = LEGEND_PADDING + LEGEND_ROW * rows as f32;
@@ -57,7 +53,7 @@ impl Explorer {
                     plot_ui.line(Line::new("analytical", exact).style(egui_plot::LineStyle::dashed_dense()));
                 }
             });
-            column += p.lines.len() + usize::from(p.reference.is_some());
+            column = columns.end;
             let b = shown.transform.bounds();
             bounds.push(([b.min()[0], b.max()[0]], [b.min()[1], b.max()[1]]));
             let legend_px = band / shown.response.rect.height();
