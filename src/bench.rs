@@ -136,6 +136,18 @@ fn run_once(case: &Case, steps: u64) -> anyhow::Result<Timed> {
     })
 }
 
+/// Particle-steps per second of one thread on the bench's `drop-ptt` case (the drop at impact,
+/// what a drop run spends its time on), from one run of 50 steps: the rate a sweep plan sizes each
+/// job's run time by.
+pub fn single_thread_rate() -> anyhow::Result<Real> {
+    let c = CASES
+        .iter()
+        .find(|c| c.name == "drop-ptt")
+        .ok_or_else(|| anyhow::anyhow!("no drop-ptt bench case"))?;
+    let case = Case::builtin(c.file, &[])?;
+    Ok(pool(1)?.install(|| run_once(&case, 50))?.rate)
+}
+
 /// Particle-steps per second of two copies of the case run at once, each on its own 1-thread
 /// pool (nothing shared but the machine), their clocks started together: 2 · particles · steps /
 /// the time until both have finished.

@@ -1,327 +1,47 @@
-//! Parameter sweeps and the seed paper's figures: every point is an ordinary headless run in a
-//! folder of its own; plots are read back from those folders' CSV files.
+//! The seed paper's figures 2–7 and the round drop's 8–9: every point is an ordinary headless run
+//! in a folder of its own; plots are read back from those folders' CSV files.
 
-use crate::case::{Case, CaseError};
-use crate::headless::{self, RunError, RunOptions};
+use crate::analysis::Table;
+use crate::case::Case;
+use crate::plot::{Curve, line_chart};
 use crate::render::{FrameSettings, Snapshot};
 use crate::sph::Real;
-use anyhow::Context;
-use plotters::prelude::*;
+use crate::sweep::{Progress, SweepError, run_case};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
-/// Progress of long work: one bar per run in flight and one for the whole, with the time left.
-/// Drawn only on a terminal; log lines go to stderr either way.
-#[derive(Clone)]
-pub struct Progress {
-    multi: indicatif::MultiProgress,
-    overall: indicatif::ProgressBar,
-    started: Instant,
+/// One finished run of a figure.
+struct Point {
+    value: String,
+    dir: PathBuf,
+    case: Case,
 }
 
-/// Bar resolution: thousandths of a run.
-const STEPS_PER_RUN: u64 = 1000;
-
-impl Progress {
-    /// Progress of `runs` runs of equal weight.
-    pub fn new(runs: u64) -> Self {
-        let multi = indicatif::MultiProgress::new();
-        let overall = multi.add(indicatif::ProgressBar::new(runs * STEPS_PER_RUN));
-        overall.set_style(
-            indicatif::ProgressStyle::with_template(
-                "{prefix:>14} {bar:40} {percent:>3}%  {elapsed} elapsed, ~{eta} left",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        overall.set_prefix("all runs");
-        Self { multi, overall, started: Instant::now() }
-    }
-
-    /// A line above the bars (or on stderr where there are none), with the time since the start.
-    pub fn log(&self, message: &str) {
-        let line = format!("{message} ({:.0} s)", self.started.elapsed().as_secs_f64());
-        if self.multi.is_hidden() {
-            eprintln!("{line}");
-        } else {
-            let _ = self.multi.println(line);
-        }
-    }
-
-    /// Runs `work` with a bar labelled `label`; `work` reports the fraction done in [0, 1].
-    fn run<T>(&self, label: &str, work: impl FnOnce(&mut dyn FnMut(Real)) -> T) -> T {
-        let bar = self.multi.insert_before(&self.overall, indicatif::ProgressBar::new(STEPS_PER_RUN));
-        bar.set_style(
-            indicatif::ProgressStyle::with_template("{prefix:>14} {bar:40} {percent:>3}%")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        bar.set_prefix(label.to_string());
-        let mut done = 0;
-        let result = work(&mut |fraction: Real| {
-            let now = ((fraction.clamp(0.0, 1.0) * STEPS_PER_RUN as Real) as u64).max(done);
-            self.overall.inc(now - done);
-            bar.set_position(now);
-            done = now;
-        });
-        self.overall.inc(STEPS_PER_RUN - done);
-        bar.finish_and_clear();
-        result
-    }
-
-    pub fn finish(&self) {
-        self.overall.finish_and_clear();
-    }
-}
-
-/// A CSV file read back: header and rows of numbers.
-pub struct Table {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<Real>>,
-}
-
-impl Table {
-    pub fn read(path: &Path) -> anyhow::Result<Table> {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-        let mut lines = text.lines();
-        let header: Vec<String> = lines.next().unwrap_or_default().split(',').map(str::to_string).collect();
-        let rows =
-            lines.map(|l| l.split(',').map(|v| v.parse::<Real>().unwrap_or(Real::NAN)).collect()).collect();
-        Ok(Table { header, rows })
-    }
-
-    pub fn column(&self, name: &str) -> Option<Vec<Real>> {
-        let k = self.header.iter().position(|h| h == name)?;
-        Some(self.rows.iter().map(|r| r.get(k).copied().unwrap_or(Real::NAN)).collect())
-    }
-
-    /// The rows whose `column` equals `value` (to 1e-9).
-    pub fn rows_where(&self, column: &str, value: Real) -> Table {
-        let k = self.header.iter().position(|h| h == column);
-        let rows =
-            self.rows.iter().filter(|r| k.and_then(|k| r.get(k)).is_some_and(|v| (v - value).abs() < 1e-9));
-        Table { header: self.header.clone(), rows: rows.cloned().collect() }
-    }
-
-    /// (x, y) pairs of two columns.
-    pub fn xy(&self, x: &str, y: &str) -> Vec<(Real, Real)> {
-        match (self.column(x), self.column(y)) {
-            (Some(a), Some(b)) => {
-                a.into_iter().zip(b).filter(|(a, b)| a.is_finite() && b.is_finite()).collect()
-            }
-            _ => vec![],
-        }
-    }
-}
-
-/// One finished point of a sweep.
-pub struct Point {
-    pub value: String,
-    pub dir: PathBuf,
-    pub case: Case,
-}
-
-/// The folder name of a point: `KEY=VALUE` with path separators replaced.
-fn point_dir(out: &Path, key: &str, value: &str) -> PathBuf {
-    out.join(format!("{key}={value}").replace(['/', '\\'], "_"))
-}
-
-/// Runs `case_file` once per value of `key`, in parallel, each into `out/KEY=VALUE/`, then writes
-/// `out/sweep.csv` (the probe rows of every run, with the value in front) and `out/sweep.png`.
-/// Every value is validated before anything runs.
-pub fn sweep(
-    case_spec: &str,
+/// Runs the built-in case `file` once per value of `key`, in parallel, each into `out/KEY=VALUE/`
+/// (replacing an earlier run there). Every value is validated before anything runs.
+fn runs_over(
+    file: &str,
     overrides: &[String],
     key: &str,
-    values: &[String],
+    values: &[&str],
     out: &Path,
-    frames: bool,
     progress: &Progress,
 ) -> Result<Vec<Point>, SweepError> {
     let cases: Vec<Case> = values
         .iter()
-        .map(|v| {
-            let mut sets = overrides.to_vec();
-            sets.push(format!("{key}={v}"));
-            Case::open(case_spec, &sets)
-        })
+        .map(|v| Case::builtin(file, &[overrides, &[format!("{key}={v}")]].concat()))
         .collect::<Result<_, _>>()
         .map_err(SweepError::Invalid)?;
-    std::fs::create_dir_all(out).map_err(|e| SweepError::Output(format!("{}: {e}", out.display())))?;
-    let results: Vec<Result<Point, SweepError>> = values
+    values
         .par_iter()
-        .zip(&cases)
-        .map(|(v, case)| run_point(case, point_dir(out, key, v), &format!("{key}={v}"), v, frames, progress))
-        .collect();
-    let points: Vec<Point> = results.into_iter().collect::<Result<_, _>>()?;
-    combine(&points, key, out).map_err(|e| SweepError::Output(format!("{e:#}")))?;
-    Ok(points)
-}
-
-/// One headless run into `dir` (replacing an earlier run there), its progress on a bar `label`.
-fn run_point(
-    case: &Case,
-    dir: PathBuf,
-    label: &str,
-    value: &str,
-    frames: bool,
-    progress: &Progress,
-) -> Result<Point, SweepError> {
-    let opts = RunOptions {
-        out: dir.clone(),
-        overwrite: true,
-        frames: frames.then(FrameSettings::default),
-        animate: false,
-        stop_at: None,
-    };
-    let end = case.time().end;
-    match progress.run(label, |report| headless::run(case, &opts, |t| report(t / end))) {
-        Ok(_) => Ok(Point { value: value.to_string(), dir, case: case.clone() }),
-        Err(RunError::Diverged(d, _)) => Err(SweepError::Diverged(format!("{label}: {d}"))),
-        Err(e) => Err(SweepError::Output(format!("{label}: {e}"))),
-    }
-}
-
-/// Why a sweep failed: bad input (exit 2), a diverged point (exit 3), or output.
-#[derive(Debug, thiserror::Error)]
-pub enum SweepError {
-    #[error("{0}")]
-    Invalid(CaseError),
-    #[error("{0}")]
-    Input(String),
-    #[error("{0}")]
-    Diverged(String),
-    #[error("{0}")]
-    Output(String),
-}
-
-fn combine(points: &[Point], key: &str, out: &Path) -> anyhow::Result<()> {
-    let Some(first) = points.first() else { return Ok(()) };
-    let mut csv = String::new();
-    let mut series = vec![];
-    let (q, q_label) = first.case.flow().main_quantity();
-    for (k, p) in points.iter().enumerate() {
-        let t = Table::read(&p.dir.join("probes.csv"))?;
-        if k == 0 {
-            csv += &format!("{key},{}\n", t.header.join(","));
-        }
-        for row in &t.rows {
-            let cells: Vec<String> = row.iter().map(|v| format!("{v:.9e}")).collect();
-            csv += &format!("{},{}\n", p.value, cells.join(","));
-        }
-        series.push(Curve::solid(format!("{key} = {}", p.value), t.xy("t", q)));
-    }
-    crate::output::write_atomic(&out.join("sweep.csv"), csv.as_bytes())?;
-    line_chart(
-        &out.join("sweep.png"),
-        &format!("{} — {key} sweep", first.case.name()),
-        "t [s]",
-        q_label,
-        &series,
-    )
-}
-
-/// One line (or set of marked points) of a chart.
-pub struct Curve {
-    pub label: String,
-    pub points: Vec<(Real, Real)>,
-    pub style: Style,
-}
-
-/// How a series is drawn.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Style {
-    Solid,
-    Dashed,
-    /// Marked points without a line (reference values).
-    Markers,
-}
-
-impl Curve {
-    pub fn solid(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
-        Self { label: label.into(), points, style: Style::Solid }
-    }
-    pub fn dashed(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
-        Self { label: label.into(), points, style: Style::Dashed }
-    }
-    pub fn markers(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
-        Self { label: label.into(), points, style: Style::Markers }
-    }
-}
-
-const CHART: (u32, u32) = (900, 560);
-
-fn register_font() {
-    // egui's bundled font, so plots need no system fonts.
-    let _ =
-        plotters::style::register_font("sans-serif", FontStyle::Normal, epaint_default_fonts::UBUNTU_LIGHT);
-}
-
-/// A line chart with axes, units and a legend, saved as PNG.
-pub fn line_chart(
-    path: &Path,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[Curve],
-) -> anyhow::Result<()> {
-    register_font();
-    let (w, h) = CHART;
-    let mut buf = vec![255u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        let all = series.iter().flat_map(|s| s.points.iter());
-        let (x0, x1, y0, y1) = all
-            .fold((Real::INFINITY, Real::NEG_INFINITY, Real::INFINITY, Real::NEG_INFINITY), |a, p| {
-                (a.0.min(p.0), a.1.max(p.0), a.2.min(p.1), a.3.max(p.1))
-            });
-        let (x0, x1) = if x1 > x0 { (x0, x1) } else { (0.0, 1.0) };
-        let pad = if y1 > y0 { 0.05 * (y1 - y0) } else { 1.0 };
-        let (y0, y1) = if y1 > y0 { (y0 - pad, y1 + pad) } else { (y0 - 1.0, y0 + 1.0) };
-        let draw = |e: DrawingAreaErrorKind<_>| anyhow::anyhow!("plot {}: {e:?}", path.display());
-        let mut chart = ChartBuilder::on(&root)
-            .caption(title, ("sans-serif", 22))
-            .margin(14)
-            .x_label_area_size(44)
-            .y_label_area_size(74)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(draw)?;
-        chart
-            .configure_mesh()
-            .x_desc(x_label)
-            .y_desc(y_label)
-            .label_style(("sans-serif", 15))
-            .draw()
-            .map_err(draw)?;
-        for (k, s) in series.iter().enumerate() {
-            let colour = Palette99::pick(k).to_rgba();
-            let style = colour.stroke_width(2);
-            let drawn = match s.style {
-                Style::Dashed => {
-                    chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 5, style))
-                }
-                Style::Solid => chart.draw_series(LineSeries::new(s.points.iter().copied(), style)),
-                Style::Markers => {
-                    chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 6, colour.filled())))
-                }
-            }
-            .map_err(draw)?;
-            drawn
-                .label(s.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(2)));
-        }
-        chart
-            .configure_series_labels()
-            .label_font(("sans-serif", 15))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(draw)?;
-        root.present().map_err(draw)?;
-    }
-    let img = image::RgbImage::from_raw(w, h, buf).ok_or_else(|| anyhow::anyhow!("plot buffer size"))?;
-    img.save(path).with_context(|| format!("cannot write {}", path.display()))
+        .zip(cases)
+        .map(|(v, case)| {
+            let label = format!("{key}={v}");
+            let dir = out.join(&label);
+            run_case(&case, &dir, &label, false, progress)?;
+            Ok(Point { value: v.to_string(), dir, case })
+        })
+        .collect()
 }
 
 /// Resolution and duration choices of `figures`.
@@ -376,7 +96,9 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
     let io = |e: anyhow::Error| SweepError::Output(format!("{e:#}"));
     let one = |file: &str, sets: &[String], name: &str| -> Result<Point, SweepError> {
         let case = Case::builtin(file, sets).map_err(SweepError::Invalid)?;
-        run_point(&case, runs.join(name), name, name, false, &progress)
+        let dir = runs.join(name);
+        run_case(&case, &dir, name, false, &progress)?;
+        Ok(Point { value: name.to_string(), dir, case })
     };
 
     if want(2) {
@@ -431,14 +153,12 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
             ("model.beta", ["0.1", "0.3", "0.6"], "beta"),
         ] {
             progress.log(&format!("figs 4–5: {key} sweep"));
-            let values: Vec<String> = values.iter().map(|s| s.to_string()).collect();
-            let pts = sweep(
+            let pts = runs_over(
                 "poiseuille_ptt",
                 &plan.channel,
                 key,
                 &values,
                 &runs.join(format!("fig45_{tag}")),
-                false,
                 &progress,
             )?;
             let mut u = vec![];
@@ -478,8 +198,8 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
     if want(7) {
         // Fig 7: drop width against time for several ε.
         progress.log("fig 7: drop width for several ε");
-        let eps: Vec<String> = ["0.01", "0.1", "0.25", "0.5"].iter().map(|s| s.to_string()).collect();
-        let pts = sweep("drop_ptt", &plan.drop, "model.epsilon", &eps, &runs.join("fig7"), false, &progress)?;
+        let eps = ["0.01", "0.1", "0.25", "0.5"];
+        let pts = runs_over("drop_ptt", &plan.drop, "model.epsilon", &eps, &runs.join("fig7"), &progress)?;
         let mut w = vec![];
         for p in &pts {
             w.push(Curve::solid(
@@ -526,13 +246,12 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
             let own =
                 vec![format!("drop.symmetry={symmetry}"), format!("artificial_stress.pair_weight={weight}")];
             let sets = [plan.drop.clone(), own].concat();
-            let pts = sweep(
+            let pts = runs_over(
                 "drop_ptt",
                 &sets,
                 "model.epsilon",
-                &["0.01".into(), "0.25".into(), "0.5".into()],
+                &["0.01", "0.25", "0.5"],
                 &runs.join(format!("fig9_{symmetry}")),
-                false,
                 &progress,
             )?;
             for p in &pts {

@@ -115,21 +115,38 @@ enum Action {
     },
     /// List the built-in cases.
     Cases,
-    /// Run one case over a list of values of one key, in parallel; write sweep.csv and sweep.png.
+    /// A case over the product of value lists: in this process (--out), or as a plan (--plan DIR)
+    /// whose rows run one by one (--run DIR ID, what workflow/Snakefile calls) and are gathered into
+    /// DIR/results.csv and plots (--gather DIR).
     Sweep {
-        /// Case file or built-in case name.
-        case: String,
-        /// KEY=V1,V2,... e.g. model.epsilon=0.01,0.1,0.25,0.5
-        #[arg(long)]
-        vary: String,
-        #[arg(long)]
+        /// Case file or built-in case name (not with --run or --gather).
+        #[arg(required_unless_present_any = ["run", "gather"], conflicts_with_all = ["run", "gather"])]
+        case: Option<String>,
+        /// KEY=V1,V2,... e.g. model.epsilon=0.01,0.1,0.25,0.5; several give their product.
+        #[arg(long, required_unless_present_any = ["run", "gather"])]
+        vary: Vec<String>,
+        /// Folder of an in-process sweep (default out/sweep_<case>_<keys>).
+        #[arg(long, conflicts_with_all = ["plan", "run", "gather"])]
         out: Option<PathBuf>,
-        /// Further overrides for every point.
+        /// Further overrides for every run.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
-        /// Write PNG frames in every point's folder.
+        /// Write PNG frames in every run's folder.
         #[arg(long)]
         frames: bool,
+        /// Write the plan DIR/runs.tsv and nothing else (add its new rows to a plan of the same sweep there).
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["run", "gather"])]
+        plan: Option<PathBuf>,
+        /// Run one row of a plan: skipped where completed, continued from its checkpoint where killed.
+        #[arg(long, num_args = 2, value_names = ["DIR", "ID"], conflicts_with = "gather")]
+        run: Option<Vec<String>>,
+        /// Read a plan's runs back into DIR/results.csv, sweep.csv, sweep.png and DIR/plots/.
+        #[arg(long, value_name = "DIR")]
+        gather: Option<PathBuf>,
+        /// Particle-steps per second of one thread that sizes each run's time in the plan (default:
+        /// measured now, as `ptt-sph bench`'s drop-ptt on one thread).
+        #[arg(long, value_name = "RATE", requires = "plan")]
+        rate: Option<f64>,
     },
     /// Run the seed channel for many steps and report drift in mass, density and symmetry.
     Soak {
@@ -144,15 +161,14 @@ enum Action {
     },
 }
 
-fn sweep_exit(e: ptt_sph::figures::SweepError) -> ExitCode {
+fn sweep_exit(e: ptt_sph::sweep::SweepError) -> ExitCode {
+    use ptt_sph::sweep::SweepError;
     eprintln!("error: {e}");
-    match e {
-        ptt_sph::figures::SweepError::Invalid(_) | ptt_sph::figures::SweepError::Input(_) => {
-            ExitCode::from(EXIT_INVALID)
-        }
-        ptt_sph::figures::SweepError::Diverged(_) => ExitCode::from(EXIT_DIVERGED),
-        ptt_sph::figures::SweepError::Output(_) => ExitCode::from(EXIT_OUTPUT),
-    }
+    ExitCode::from(match e {
+        SweepError::Invalid(_) | SweepError::Input(_) => EXIT_INVALID,
+        SweepError::Diverged(_) => EXIT_DIVERGED,
+        SweepError::Output(_) => EXIT_OUTPUT,
+    })
 }
 
 fn figures_main(out: &std::path::Path, quick: bool, only: Option<&[u32]>) -> ExitCode {
@@ -166,34 +182,108 @@ fn figures_main(out: &std::path::Path, quick: bool, only: Option<&[u32]>) -> Exi
     }
 }
 
-fn sweep_main(
-    case: &str,
-    vary: &str,
-    out: Option<&std::path::Path>,
-    set: &[String],
+/// The sweep subcommand's arguments.
+struct SweepArgs<'a> {
+    case: Option<&'a str>,
+    vary: &'a [String],
+    out: Option<&'a std::path::Path>,
+    set: &'a [String],
     frames: bool,
-) -> ExitCode {
-    let Some((key, list)) = vary.split_once('=') else {
-        eprintln!("error: --vary {vary}: expected KEY=V1,V2,..., e.g. model.epsilon=0.01,0.1");
-        return ExitCode::from(EXIT_INVALID);
+    plan: Option<&'a std::path::Path>,
+    run: Option<&'a [String]>,
+    gather: Option<&'a std::path::Path>,
+    rate: Option<f64>,
+}
+
+fn sweep_main(a: SweepArgs) -> ExitCode {
+    use ptt_sph::sweep::{self, Plan, Progress, Vary};
+    if let Some(dir) = a.gather {
+        return match sweep::gather(dir) {
+            Ok(g) => {
+                say!("{g}; results in {}", dir.join("results.csv").display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => sweep_exit(e),
+        };
+    }
+    if let Some([dir, id]) = a.run {
+        let progress = Progress::new(1);
+        let done = sweep::run_row(std::path::Path::new(dir), id, a.frames, &progress);
+        progress.finish();
+        return match done {
+            Ok(d) => {
+                let how = match d {
+                    sweep::Done::Skipped => "already completed, not run again".to_string(),
+                    sweep::Done::Ran { resumed_at_step: Some(s) } => {
+                        format!("completed, from its checkpoint at step {s}")
+                    }
+                    sweep::Done::Ran { resumed_at_step: None } => "completed".to_string(),
+                };
+                say!("{id}: {how}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => sweep_exit(e),
+        };
+    }
+    let Some(case) = a.case else { return sweep_exit(sweep::SweepError::Input("no CASE given".into())) };
+    let varies: Result<Vec<Vary>, _> = a.vary.iter().map(|v| Vary::parse(v)).collect();
+    let varies = match varies {
+        Ok(v) => v,
+        Err(e) => return sweep_exit(e),
     };
-    let values: Vec<String> =
-        list.split(',').map(|v| v.trim().to_string()).filter(|v| !v.is_empty()).collect();
-    if values.is_empty() {
-        eprintln!("error: --vary {vary}: no values");
-        return ExitCode::from(EXIT_INVALID);
+    // An in-process sweep asks no scheduler for time: its plan's run times stay nominal.
+    let mut plan = match Plan::new(case, a.set, &varies) {
+        Ok(p) => p,
+        Err(e) => return sweep_exit(e),
+    };
+    let rate = match (a.rate, a.plan) {
+        (Some(r), _) if !(r.is_finite() && r > 0.0) => {
+            eprintln!("error: --rate {r}: must be a positive number of particle-steps per second");
+            return ExitCode::from(EXIT_INVALID);
+        }
+        (Some(r), _) => Some(r),
+        (None, Some(_)) => match ptt_sph::bench::single_thread_rate() {
+            Ok(r) => {
+                say!(
+                    "run times from {r:.3e} particle-steps/s (bench drop-ptt, 1 thread, measured now) × 3 + 1 min"
+                );
+                Some(r)
+            }
+            Err(e) => {
+                eprintln!("error: measuring the rate for the run times: {e:#}; give --rate");
+                return ExitCode::FAILURE;
+            }
+        },
+        (None, None) => None,
+    };
+    if let Some(r) = rate
+        && let Err(e) = plan.size_runs(r)
+    {
+        return sweep_exit(e);
+    }
+    if let Some(dir) = a.plan {
+        return match plan.write(dir) {
+            Ok(written) => {
+                say!("{} runs in {}", written.rows.len(), dir.join("runs.tsv").display());
+                ExitCode::SUCCESS
+            }
+            Err(e) => sweep_exit(e),
+        };
     }
     let stem =
         std::path::Path::new(case).file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let out =
-        out.map(PathBuf::from).unwrap_or_else(|| PathBuf::from("out").join(format!("sweep_{stem}_{key}")));
-    let progress = ptt_sph::figures::Progress::new(values.len() as u64);
-    let result = ptt_sph::figures::sweep(case, set, key.trim(), &values, &out, frames, &progress);
+    let keys: Vec<&str> = varies.iter().map(|v| v.key.as_str()).collect();
+    let out = a
+        .out
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("sweep_{stem}_{}", keys.join("_"))));
+    let progress = Progress::new(plan.rows.len() as u64);
+    let swept = sweep::in_process(&plan, &out, a.frames, &progress);
     progress.finish();
-    match result {
-        Ok(points) => {
-            say!("{} runs in {}: sweep.csv, sweep.png", points.len(), out.display());
-            ExitCode::SUCCESS
+    match swept {
+        Ok(s) => {
+            say!("{}; in {}: results.csv, sweep.csv, sweep.png, plots/", s.gathered, out.display());
+            s.error.map_or(ExitCode::SUCCESS, sweep_exit)
         }
         Err(e) => sweep_exit(e),
     }
@@ -284,8 +374,18 @@ fn batch_main(cli: &Cli) -> ExitCode {
             }
             return ExitCode::SUCCESS;
         }
-        Some(Action::Sweep { case, vary, out, set, frames }) => {
-            return sweep_main(case, vary, out.as_deref(), set, *frames);
+        Some(Action::Sweep { case, vary, out, set, frames, plan, run, gather, rate }) => {
+            return sweep_main(SweepArgs {
+                case: case.as_deref(),
+                vary,
+                out: out.as_deref(),
+                set,
+                frames: *frames,
+                plan: plan.as_deref(),
+                run: run.as_deref(),
+                gather: gather.as_deref(),
+                rate: *rate,
+            });
         }
         None => {}
     }

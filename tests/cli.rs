@@ -211,16 +211,31 @@ fn a_tiny_sweep_writes_standalone_runs_and_a_combined_csv() {
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     // Each point's rows equal its own standalone run's probes.csv, with the value in front.
     for we in ["0.05", "0.1"] {
-        let own = std::fs::read_to_string(out.join(format!("model.we={we}")).join("probes.csv")).unwrap();
+        let run = out.join("runs").join(format!("model.we={we}"));
+        let own = std::fs::read_to_string(run.join("probes.csv")).unwrap();
         let own_rows = own.lines().skip(1).count();
         let mine: Vec<&Vec<f64>> = rows.iter().filter(|r| r[0] == we.parse::<f64>().unwrap()).collect();
         assert_eq!(mine.len(), own_rows, "rows of model.we={we}");
-        assert!(out.join(format!("model.we={we}")).join("summary.json").exists());
+        assert!(run.join("summary.json").exists());
     }
     // Larger We: a later, higher first velocity peak (the seed's fig 4a), already by t = 0.2.
     let last_u = |we: f64| rows.iter().rfind(|r| r[0] == we).map(|r| r[2]).unwrap();
     assert!(last_u(0.1) > last_u(0.05), "u_p2 at t = 0.2: {} vs {}", last_u(0.1), last_u(0.05));
     assert!(out.join("sweep.png").exists());
+    // results.csv: a row per run with its value, status and the start-up's results; its u_max is
+    // the largest u_p2 of the run's own probes.
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let mut lines = results.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(&header[..4], &["id", "status", "model.we", "u_max"], "{results}");
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells[1], "completed", "{line}");
+        let we: f64 = cells[2].parse().unwrap();
+        let largest = rows.iter().filter(|r| r[0] == we).map(|r| r[2]).fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(cells[3].parse::<f64>().unwrap(), largest, "{line}");
+    }
+    assert!(out.join("plots").join("overshoot_vs_model.we.png").exists());
     // An invalid value anywhere stops the sweep before it runs, naming the key.
     let bad = scratch("sweep_bad");
     let o = bin()
@@ -364,13 +379,17 @@ fn vtk_files_read_back_with_vtk_match_the_state() {
         pvd.lines().filter_map(|l| l.split("file=\"").nth(1)).next_back().unwrap().trim_end_matches("\"/>");
     assert_eq!(pvd.matches("<DataSet").count(), 5, "t = 0, 0.01, 0.02, 0.03 and the last step: {pvd}");
 
-    let python = Command::new("python3")
+    let python = Command::new(support::tool("python3"))
         .arg("tests/support/read_vtp.py")
         .arg(out.join(last))
         .args(["tau_xx", "kind"])
         .output()
-        .expect("python3 runs (.ci/run installs it with the vtk package)");
-    assert!(python.status.success(), "python3 -m pip install vtk: {}", stderr(&python));
+        .expect("python3 runs");
+    assert!(
+        python.status.success(),
+        "VTK's reader (scripts/test.sh installs the vtk package into target/venv): {}",
+        stderr(&python)
+    );
     let read: serde_json::Value = serde_json::from_slice(&python.stdout).unwrap();
     let arrays: Vec<&str> = read["arrays"].as_array().unwrap().iter().map(|a| a.as_str().unwrap()).collect();
     for name in ["velocity", "p", "rho", "tau_xx", "tau_xy", "tau_yy", "tau_tt", "tr_tau", "kind", "r", "z"] {
@@ -456,4 +475,80 @@ fn an_output_failure_mid_run_exits_4_and_keeps_what_was_written() {
     let left: Vec<_> =
         std::fs::read_dir(out.join("frames")).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert!(left.is_empty(), "a partial frame was left: {left:?}");
+}
+
+/// A sweep plan is runs.tsv and nothing else; re-planning the same sweep with one more value keeps
+/// the old rows (and their ids) and adds the new one; bad input is refused before anything is
+/// written, naming the reason.
+#[test]
+fn a_sweep_plan_is_stable_and_refuses_bad_input() {
+    let dir = scratch("plan");
+    let plan = |vary: &[&str], extra: &[&str]| {
+        let mut c = bin();
+        c.args(["sweep", "drop_axisymmetric", "--plan"]).arg(&dir).args(["--rate", "1e6"]);
+        for v in vary {
+            c.args(["--vary", v]);
+        }
+        c.args(extra).output().unwrap()
+    };
+    let rows = || -> Vec<String> {
+        std::fs::read_to_string(dir.join("runs.tsv")).unwrap().lines().map(str::to_string).collect()
+    };
+    let o = plan(&["model.we=1,2", "model.beta=0.1,0.5"], &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = rows();
+    assert_eq!(first.len(), 5, "a header and the 2 × 2 product: {first:?}");
+    assert!(
+        first[0].starts_with("id\tout\tcase\tset\tmem_mb\truntime_min\tmodel.we\tmodel.beta"),
+        "{}",
+        first[0]
+    );
+    assert!(
+        first[1]
+            .starts_with("model.we=1_model.beta=0.1\truns/model.we=1_model.beta=0.1\tdrop_axisymmetric\t")
+    );
+    let names: Vec<String> =
+        std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    assert_eq!(names, ["runs.tsv"]);
+    // One more We: the old rows stay, first and unchanged; two are added.
+    let o = plan(&["model.we=1,2,4", "model.beta=0.1,0.5"], &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let second = rows();
+    assert_eq!(&second[..5], &first[..], "{second:?}");
+    assert_eq!(second.len(), 7);
+    assert!(second[5].starts_with("model.we=4_model.beta=0.1\t"), "{}", second[5]);
+
+    let refused = |o: std::process::Output, says: &str| {
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains(says), "expected '{says}' in: {}", stderr(&o));
+    };
+    // Another sweep in the same folder: refused, the plan untouched.
+    refused(plan(&["model.re=1,5"], &[]), "holds another sweep");
+    refused(plan(&["model.we=1,2"], &["--set", "drop.gravity=0"]), "holds another sweep");
+    assert_eq!(rows(), second);
+    // A key that does not exist, an empty list, a value out of range, a key the model does not use.
+    let fresh = scratch("plan_bad");
+    let bad = |vary: &str| {
+        bin().args(["sweep", "drop_axisymmetric", "--vary", vary, "--plan"]).arg(&fresh).output().unwrap()
+    };
+    refused(bad("model.colour=1,2"), "model.colour");
+    refused(bad("model.we="), "no values");
+    refused(bad("model.we=1,-2"), "model.we");
+    refused(bad("model.epsilon=0.1,0.2"), "model.epsilon is not used by the Oldroyd-B model");
+    assert!(!fresh.exists(), "nothing is written for a refused plan");
+    // A folder of other files is not a plan folder.
+    let other = scratch("plan_other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("notes.txt"), "mine").unwrap();
+    let o = bin()
+        .args(["sweep", "drop_axisymmetric", "--vary", "model.we=1,2", "--plan"])
+        .arg(&other)
+        .output()
+        .unwrap();
+    refused(o, "holds other files");
+    // --run of an id the plan does not have, and --gather of a folder without a plan.
+    let o = bin().args(["sweep", "--run"]).arg(&dir).arg("model.we=3_model.beta=0.1").output().unwrap();
+    refused(o, "no run 'model.we=3_model.beta=0.1'");
+    let o = bin().args(["sweep", "--gather"]).arg(&other).output().unwrap();
+    refused(o, "runs.tsv");
 }

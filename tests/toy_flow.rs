@@ -5,9 +5,10 @@
 //! at ρ₀ within 1e-12 over 500 steps.
 
 use glam::DVec2;
+use ptt_sph::analysis::Table;
 use ptt_sph::analysis::probes::{ProbeRow, Reference};
 use ptt_sph::case::{Case, CaseError};
-use ptt_sph::flow::{Flow, Plot, Scales, Setup};
+use ptt_sph::flow::{Flow, Measure, Plot, Scales, Setup};
 use ptt_sph::render::{FrameSettings, Snapshot, render};
 use ptt_sph::run::simulate;
 use ptt_sph::sph::walls::wall_row;
@@ -92,6 +93,12 @@ impl Flow for RestBox {
 
     fn main_quantity(&self) -> (&'static str, &'static str) {
         ("max_speed", "largest speed [m/s]")
+    }
+
+    /// A sweep reports the largest speed of the run, in units of U.
+    fn results(&self, probes: &Table, u: Real, _r0: Real) -> Vec<Measure> {
+        let largest = probes.column("max_speed").unwrap_or_default().into_iter().fold(0.0, Real::max);
+        vec![Measure { name: "max_speed_U", value: largest / u, plot: Some("largest speed / U") }]
     }
 
     fn spacing_range(&self) -> (Real, Real) {

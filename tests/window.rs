@@ -1,6 +1,6 @@
 //! The explorer in a real window under Xvfb: it opens, shows particles and plots, and exits 0 by
-//! itself. Needs `xvfb-run` and ImageMagick's `import` (.ci/run installs them); without them the
-//! test fails under CI and is skipped, with a message, elsewhere.
+//! itself. Needs `xvfb-run` and ImageMagick's `import` (scripts/test.sh installs them as root);
+//! without them the test fails and says so.
 
 use std::path::Path;
 use std::process::Command;
@@ -26,11 +26,11 @@ fn coloured(img: &image::RgbImage, x0: u32, x1: u32, y0: u32, y1: u32) -> usize 
 
 #[test]
 fn explorer_window_shows_particles_and_plots() {
-    if !(have("xvfb-run") && have("import")) {
-        assert!(std::env::var("CI").is_err(), "CI must install xvfb and imagemagick (see .ci/run)");
-        eprintln!("skipped: xvfb-run or import not installed");
-        return;
-    }
+    assert!(
+        have("xvfb-run") && have("import"),
+        "xvfb-run or ImageMagick's import is not installed: run the tests with scripts/test.sh as root, \
+         or apt-get install xvfb xauth imagemagick"
+    );
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("window");
     std::fs::create_dir_all(&dir).unwrap();
     let shot = dir.join("explorer.png");

@@ -3,3 +3,7 @@
 pub mod analytical;
 pub mod pipe;
 pub mod probes;
+pub mod spreading;
+pub mod table;
+
+pub use table::Table;

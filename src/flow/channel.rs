@@ -2,7 +2,8 @@
 //! (the seed's §4.1). Point 1 is y = L/4, point 2 the centreline.
 
 use super::periodic_box;
-use super::{Flow, Plot, Scales, Setup, table_of};
+use super::{Flow, Measure, Plot, Scales, Setup, table_of};
+use crate::analysis::Table;
 use crate::analysis::analytical::{Channel as Exact, LineReference};
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::check::CaseError;
@@ -113,6 +114,10 @@ impl Flow for Channel {
 
     fn main_quantity(&self) -> (&'static str, &'static str) {
         ("u_p2", "u at point 2 [m/s]")
+    }
+
+    fn results(&self, probes: &Table, u: Real, _r0: Real) -> Vec<Measure> {
+        super::start_up_results(probes, u)
     }
 
     fn spacing_range(&self) -> (Real, Real) {

@@ -1,8 +1,10 @@
 //! `[drop]`: a drop falling onto a rigid plate at y = 0 (the seed's §4.2): planar (an endless
 //! liquid cylinder) or round (axisymmetric about x = 0, only r = x ≥ 0 simulated).
 
-use super::{Flow, Plot, Scales, Setup, Switch, table_of};
+use super::{Flow, Measure, Plot, Scales, Setup, Switch, table_of};
+use crate::analysis::Table;
 use crate::analysis::probes::{self, ProbeRow, Reference};
+use crate::analysis::spreading::spreading;
 use crate::check::{CaseError, invalid, positive};
 use crate::sph::walls::wall_row;
 use crate::sph::{Axisymmetry, Real, Solver, Wall};
@@ -211,6 +213,38 @@ impl Flow for Drop {
 
     fn main_quantity(&self) -> (&'static str, &'static str) {
         ("width", "drop width [m]")
+    }
+
+    /// The spreading diameter's first maximum, recoil minimum and last value, each in metres and
+    /// in D₀ with its time in seconds and in D₀/V. The diameter is the body's (particles shed
+    /// from the rim do not count) plus one spacing, the extent the particles' areas cover; the
+    /// curve must turn back by 1.5 r₀ for an extremum to count.
+    fn results(&self, probes: &Table, u: Real, r0: Real) -> Vec<Measure> {
+        let (t, width) =
+            (probes.column("t").unwrap_or_default(), probes.column("body_width").unwrap_or_default());
+        let d: Vec<Real> = width.iter().map(|w| w + r0).collect();
+        let s = spreading(&t, &d, 1.5 * r0);
+        let (d0, unit) = (self.diameter, self.diameter / u);
+        let mut out = vec![];
+        for (name, event, label) in [
+            (
+                ["first_max", "first_max_t", "first_max_D0", "first_max_t_DV"],
+                s.first_max,
+                "first maximum D/D₀",
+            ),
+            (
+                ["recoil_min", "recoil_min_t", "recoil_min_D0", "recoil_min_t_DV"],
+                s.recoil_min,
+                "recoil minimum D/D₀",
+            ),
+            (["final_width", "final_width_t", "final_width_D0", "final_width_t_DV"], s.last, "final D/D₀"),
+        ] {
+            out.push(Measure::new(name[0], event.map(|e| e.1)));
+            out.push(Measure::new(name[1], event.map(|e| e.0)));
+            out.push(Measure::new(name[2], event.map(|e| e.1 / d0)).plotted(label));
+            out.push(Measure::new(name[3], event.map(|e| e.0 / unit)));
+        }
+        out
     }
 
     fn spacing_range(&self) -> (Real, Real) {

@@ -11,6 +11,7 @@ pub mod channel;
 pub mod drop;
 pub mod pipe;
 
+use crate::analysis::Table;
 use crate::analysis::probes::{ProbeRow, Reference};
 use crate::check::{CaseError, invalid, positive};
 use crate::models::Rheology;
@@ -77,6 +78,10 @@ pub trait Flow: std::fmt::Debug + Send + Sync + Any {
     /// The probe column a sweep plots against time, with its axis label.
     fn main_quantity(&self) -> (&'static str, &'static str);
 
+    /// What a sweep's results table reports of a finished run, read from its probe rows; `u` is the
+    /// velocity scale U and `r0` the spacing of the run's case.
+    fn results(&self, probes: &Table, u: Real, r0: Real) -> Vec<Measure>;
+
     /// The explorer's range for the resolution slider r₀ [m].
     fn spacing_range(&self) -> (Real, Real);
 
@@ -127,6 +132,44 @@ pub struct Plot {
     pub lines: &'static [(&'static str, &'static str)],
     /// The probe column of a reference curve drawn dashed, if the run has it.
     pub reference: Option<&'static str>,
+}
+
+/// One result of a run in a sweep's results table (`results.csv`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measure {
+    /// Its column in results.csv.
+    pub name: &'static str,
+    pub value: Real,
+    /// The axis label where the sweep plots it against each varied parameter.
+    pub plot: Option<&'static str>,
+}
+
+impl Measure {
+    fn new(name: &'static str, value: Option<Real>) -> Self {
+        Self { name, value: value.unwrap_or(Real::NAN), plot: None }
+    }
+    fn plotted(self, label: &'static str) -> Self {
+        Self { plot: Some(label), ..self }
+    }
+}
+
+/// The start-up of a channel or a pipe: the largest u at point 2 and its time, the steady (last)
+/// value, the overshoot u_max/u_steady − 1, and the largest and last |u_p2 − u_p2_ref| in units of U.
+fn start_up_results(probes: &Table, u: Real) -> Vec<Measure> {
+    let (t, up) = (probes.column("t").unwrap_or_default(), probes.column("u_p2").unwrap_or_default());
+    let peak = t.iter().zip(&up).filter(|(_, v)| v.is_finite()).max_by(|a, b| a.1.total_cmp(b.1));
+    let steady = up.last().copied();
+    let errors: Vec<Real> = probes.xy("u_p2", "u_p2_ref").iter().map(|(a, b)| (a - b).abs() / u).collect();
+    let overshoot = peak.zip(steady).map(|((_, max), s)| max / s - 1.0);
+    vec![
+        Measure::new("u_max", peak.map(|p| *p.1)),
+        Measure::new("u_max_t", peak.map(|p| *p.0)),
+        Measure::new("u_steady", steady).plotted("steady u at point 2 [m/s]"),
+        Measure::new("overshoot", overshoot).plotted("overshoot u_max/u_steady − 1"),
+        Measure::new("error_max_U", errors.iter().copied().reduce(Real::max))
+            .plotted("max |u_p2 − reference| / U"),
+        Measure::new("error_final_U", errors.last().copied()),
+    ]
 }
 
 /// The probe columns the explorer plots, in the order of the plots: each plot's lines, then its

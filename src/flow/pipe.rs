@@ -3,7 +3,8 @@
 //! keep the channel's names: point 2 on the axis, point 1 at r = R/2, τ_xy = τ_rz.
 
 use super::periodic_box;
-use super::{Flow, Plot, Scales, Setup, table_of};
+use super::{Flow, Measure, Plot, Scales, Setup, table_of};
+use crate::analysis::Table;
 use crate::analysis::analytical::{Channel as Line, LineReference};
 use crate::analysis::pipe::Pipe as Exact;
 use crate::analysis::probes::{self, ProbeRow, Reference};
@@ -124,6 +125,10 @@ impl Flow for Pipe {
 
     fn main_quantity(&self) -> (&'static str, &'static str) {
         ("u_p2", "u on the axis [m/s]")
+    }
+
+    fn results(&self, probes: &Table, u: Real, _r0: Real) -> Vec<Measure> {
+        super::start_up_results(probes, u)
     }
 
     fn spacing_range(&self) -> (Real, Real) {
