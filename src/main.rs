@@ -147,6 +147,10 @@ enum Action {
         /// measured now, as `ptt-sph bench`'s drop-ptt on one thread).
         #[arg(long, value_name = "RATE", requires = "plan")]
         rate: Option<f64>,
+        /// With --plan: also write DIR/sweep.sbatch, the plan as a Slurm job array (`slurm`), for
+        /// clusters without Snakemake.
+        #[arg(long, value_name = "KIND", value_parser = ["slurm"], requires = "plan")]
+        emit: Option<String>,
     },
     /// Run the seed channel for many steps and report drift in mass, density and symmetry.
     Soak {
@@ -193,6 +197,7 @@ struct SweepArgs<'a> {
     run: Option<&'a [String]>,
     gather: Option<&'a std::path::Path>,
     rate: Option<f64>,
+    emit_slurm: bool,
 }
 
 fn sweep_main(a: SweepArgs) -> ExitCode {
@@ -265,6 +270,12 @@ fn sweep_main(a: SweepArgs) -> ExitCode {
         return match plan.write(dir) {
             Ok(written) => {
                 say!("{} runs in {}", written.rows.len(), dir.join("runs.tsv").display());
+                if a.emit_slurm {
+                    match written.write_sbatch(dir) {
+                        Ok(p) => say!("Slurm job array: sbatch {}", p.display()),
+                        Err(e) => return sweep_exit(e),
+                    }
+                }
                 ExitCode::SUCCESS
             }
             Err(e) => sweep_exit(e),
@@ -374,7 +385,7 @@ fn batch_main(cli: &Cli) -> ExitCode {
             }
             return ExitCode::SUCCESS;
         }
-        Some(Action::Sweep { case, vary, out, set, frames, plan, run, gather, rate }) => {
+        Some(Action::Sweep { case, vary, out, set, frames, plan, run, gather, rate, emit }) => {
             return sweep_main(SweepArgs {
                 case: case.as_deref(),
                 vary,
@@ -385,6 +396,7 @@ fn batch_main(cli: &Cli) -> ExitCode {
                 run: run.as_deref(),
                 gather: gather.as_deref(),
                 rate: *rate,
+                emit_slurm: emit.is_some(),
             });
         }
         None => {}

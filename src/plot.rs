@@ -19,6 +19,8 @@ pub enum Style {
     Dashed,
     /// Marked points without a line (reference values).
     Markers,
+    /// A line through marked points (results at a few parameter values).
+    Marked,
 }
 
 impl Curve {
@@ -27,6 +29,9 @@ impl Curve {
     }
     pub fn dashed(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
         Self { label: label.into(), points, style: Style::Dashed }
+    }
+    pub fn marked(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
+        Self { label: label.into(), points, style: Style::Marked }
     }
     pub fn markers(label: impl Into<String>, points: Vec<(Real, Real)>) -> Self {
         Self { label: label.into(), points, style: Style::Markers }
@@ -60,8 +65,15 @@ pub fn line_chart(
                 (a.0.min(p.0), a.1.max(p.0), a.2.min(p.1), a.3.max(p.1))
             });
         let (x0, x1) = if x1 > x0 { (x0, x1) } else { (0.0, 1.0) };
+        // Room for a marker at either end of the range.
+        let marked = series.iter().any(|s| matches!(s.style, Style::Marked | Style::Markers));
+        let (x0, x1) = if marked { (x0 - 0.04 * (x1 - x0), x1 + 0.04 * (x1 - x0)) } else { (x0, x1) };
         let pad = if y1 > y0 { 0.05 * (y1 - y0) } else { 1.0 };
         let (y0, y1) = if y1 > y0 { (y0 - pad, y1 + pad) } else { (y0 - 1.0, y0 + 1.0) };
+        // Headroom for the legend in the upper right (14 px and 20 px an entry of a plot area about
+        // 440 px high), so that it does not cover the largest values.
+        let legend = ((14.0 + 20.0 * series.len() as Real) / 440.0).min(0.6);
+        let y1 = y1 + (y1 - y0) * legend / (1.0 - legend);
         let draw = |e: DrawingAreaErrorKind<_>| anyhow::anyhow!("plot {}: {e:?}", path.display());
         let mut chart = ChartBuilder::on(&root)
             .caption(title, ("sans-serif", 22))
@@ -85,6 +97,9 @@ pub fn line_chart(
                     chart.draw_series(DashedLineSeries::new(s.points.iter().copied(), 8, 5, style))
                 }
                 Style::Solid => chart.draw_series(LineSeries::new(s.points.iter().copied(), style)),
+                Style::Marked => {
+                    chart.draw_series(LineSeries::new(s.points.iter().copied(), style).point_size(5))
+                }
                 Style::Markers => {
                     chart.draw_series(s.points.iter().map(|&p| Circle::new(p, 6, colour.filled())))
                 }

@@ -552,3 +552,31 @@ fn a_sweep_plan_is_stable_and_refuses_bad_input() {
     let o = bin().args(["sweep", "--gather"]).arg(&other).output().unwrap();
     refused(o, "runs.tsv");
 }
+
+/// A run of a sweep that diverges is a result: recorded in results.csv with its diagnosis, while
+/// the other runs go on; the sweep then exits 3.
+#[test]
+fn a_diverged_run_is_recorded_and_the_others_complete() {
+    let out = scratch("sweep_diverged");
+    let o = bin()
+        .args(["sweep", "cases/poiseuille_oldroyd_b.toml", "--vary", "time.dt=0.04,0.001", "--out"])
+        .arg(&out)
+        .args([
+            "--set",
+            "time.end=0.5",
+            "--set",
+            "channel.length=0.24",
+            "--set",
+            "discretisation.spacing=0.04",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = results.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!((rows[0][1], rows[1][1]), ("diverged", "completed"), "{results}");
+    assert!(rows[0].last().unwrap().contains("diverged at step 5"), "{results}");
+    assert!(rows[1][3].parse::<f64>().unwrap() > 0.0, "the stable run's u_max: {results}");
+    let status = std::fs::read_to_string(out.join("runs/time.dt=0.04/status.txt")).unwrap();
+    assert!(status.starts_with("diverged\n"), "{status}");
+}

@@ -82,6 +82,36 @@ fn the_sweep_workflow_runs_on_slurm_with_each_runs_memory_and_time() {
     let results = std::fs::read_to_string(plan.join("results.csv")).unwrap();
     assert_eq!(results.lines().skip(1).filter(|l| l.contains(",completed,")).count(), 2, "{results}");
 
+    // The same plan as a plain job array (--emit slurm), for clusters without Snakemake.
+    let array = dir.join("array");
+    let o = bin()
+        .args(["sweep", "drop_axisymmetric", "--vary", "discretisation.spacing=5e-4,7e-4", "--plan"])
+        .arg(&array)
+        .args(["--set", "time.end=0.03", "--rate", "1e4", "--emit", "slurm"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = Command::new("sbatch")
+        .arg("--wait")
+        .arg(array.join("sweep.sbatch"))
+        .env("PATH", path_with_binary())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = bin().args(["sweep", "--gather"]).arg(&array).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = |d: &Path| std::fs::read_to_string(d.join("results.csv")).unwrap();
+    assert_eq!(table(&array), table(&plan), "the array's table is the workflow's");
+    let largest = rows.iter().map(|r| r[4].parse::<u64>().unwrap()).max().unwrap();
+    let jobs = Command::new("scontrol").args(["show", "job", "-o"]).output().unwrap();
+    let jobs = String::from_utf8_lossy(&jobs.stdout).into_owned();
+    let tasks: Vec<&str> = jobs.lines().filter(|j| j.contains(" JobName=ptt-sph-sweep ")).collect();
+    assert_eq!(tasks.len(), 2, "{jobs}");
+    for task in tasks {
+        assert!(task.contains(&format!(" MinMemoryNode={largest}M ")), "{task}");
+        assert!(task.contains(" JobState=COMPLETED "), "{task}");
+    }
+
     // Everything it started is stopped: none of the daemons' processes is left.
     let pids: Vec<String> = ["slurmctld", "slurmd", "munged"]
         .iter()

@@ -184,7 +184,7 @@ fn result_plots(dir: &Path, plan: &Plan, runs: &[Gathered1]) -> anyhow::Result<(
                 .into_iter()
                 .map(|(l, mut pts)| {
                     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    Curve::solid(if l.is_empty() { axis.to_string() } else { l }, pts)
+                    Curve::marked(if l.is_empty() { axis.to_string() } else { l }, pts)
                 })
                 .collect();
             let file = folder.join(format!("{name}_vs_{key}.png"));

@@ -234,6 +234,38 @@ impl Plan {
         Ok(merged)
     }
 
+    /// A Slurm job array of the plan in `dir`, one task a row, for clusters without Snakemake:
+    /// `sbatch DIR/sweep.sbatch`, then `ptt-sph sweep --gather DIR`. The tasks of an array share one
+    /// request, the largest memory and time of the rows. Written to `dir/sweep.sbatch`.
+    pub fn write_sbatch(&self, dir: &Path) -> Result<PathBuf, SweepError> {
+        let abs =
+            std::fs::canonicalize(dir).map_err(|e| SweepError::Output(format!("{}: {e}", dir.display())))?;
+        let mem = self.rows.iter().map(|r| r.mem_mb).max().unwrap_or(100);
+        let minutes = self.rows.iter().map(|r| r.runtime_min).max().unwrap_or(1);
+        let script = format!(
+            "#!/bin/bash\n\
+             # The sweep in this folder as a Slurm job array, one task a row of runs.tsv:\n\
+             #   sbatch sweep.sbatch && ptt-sph sweep --gather . (when the array has ended)\n\
+             # A completed run is not run again; a killed one continues from its checkpoint.\n\
+             #SBATCH --job-name=ptt-sph-sweep\n\
+             #SBATCH --array=1-{n}\n\
+             #SBATCH --cpus-per-task=1\n\
+             #SBATCH --mem={mem}M\n\
+             #SBATCH --time={minutes}\n\
+             #SBATCH --chdir={dir}\n\
+             #SBATCH --output=slurm-%A_%a.out\n\
+             id=$(awk -F'\\t' -v n=\"$SLURM_ARRAY_TASK_ID\" 'NR == n + 1 {{print $1}}' runs.tsv)\n\
+             # A diverged run is a result: its status file says so.\n\
+             ptt-sph sweep --run . \"$id\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" || test -s \"runs/$id/status.txt\"\n",
+            n = self.rows.len(),
+            dir = abs.display(),
+        );
+        let path = dir.join("sweep.sbatch");
+        crate::output::write_atomic(&path, script.as_bytes())
+            .map_err(|e| SweepError::Output(format!("{e:#}")))?;
+        Ok(path)
+    }
+
     fn to_tsv(&self) -> String {
         let mut header: Vec<&str> = FIXED.to_vec();
         header.extend(self.keys.iter().map(String::as_str));
