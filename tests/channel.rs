@@ -1,4 +1,4 @@
-//! Planar Poiseuille start-up against the analytical solutions (physics.md §1–§3).
+//! Planar Poiseuille start-up against the analytical solutions (docs/validation.md, "Reference solutions").
 //! Each test states its tolerance; all run the seed geometry (0.2 × 1, r₀ = 0.02, h = 0.9 r₀).
 
 use ptt_sph::analysis::analytical::{Channel, LineReference};

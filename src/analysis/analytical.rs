@@ -1,4 +1,4 @@
-//! Exact and reference solutions of planar Poiseuille start-up (physics.md §1–§3).
+//! Exact and reference solutions of planar Poiseuille start-up (docs/validation.md, "Reference solutions").
 //!
 //! Channel 0 < y < L, no slip, fluid at rest and stress-free, body force F along x from t = 0.
 
@@ -138,7 +138,7 @@ impl Channel {
     }
 }
 
-/// 1-D method-of-lines reference for transient PTT start-up (physics.md §3):
+/// 1-D method-of-lines reference for transient PTT start-up (docs/validation.md):
 /// ρu_t = ρF + η_s u_yy + ∂_y τ_xy, λ₁τ_xy,t + fτ_xy = η_p u_y, λ₁τ_xx,t + fτ_xx = 2λ₁u_y τ_xy,
 /// with f = f(τ_xx) and τ_yy = 0. Staggered second-order finite differences (u on nodes, τ on
 /// cell centres) and classical RK4 in time. In a pipe ([`LineReference::pipe`]; y = r from the
@@ -299,7 +299,7 @@ impl LineReference {
     }
 }
 
-/// The seed channel's rheology for Re, We, β, ε with ρ = F = L = 1 (physics.md §0).
+/// The seed channel's rheology for Re, We, β, ε with ρ = F = L = 1 (docs/validation.md).
 pub fn seed_channel(model: Constitutive, re: Real, we: Real, beta: Real, epsilon: Real) -> Channel {
     let eta = (1.0 / (8.0 * re)).sqrt();
     let u = 1.0 / (8.0 * eta);
@@ -319,7 +319,7 @@ mod tests {
 
     #[test]
     fn waters_king_self_check_values() {
-        // physics.md §1: β = 0.1, E = 1, centreline u/U₀ at t*; agreement to the 5 printed digits.
+        // Check values (docs/validation.md): β = 0.1, E = 1, centreline u/U₀ at t*; agreement to the 5 printed digits.
         let c = seed_channel(Constitutive::OldroydB, 0.1, 0.1, 0.1, 0.0);
         let eta = c.rheology.eta_s + c.rheology.eta_p;
         for (ts, want) in [(0.1, 0.79985), (0.5, 2.83708), (1.0, 1.55704), (2.0, 0.73225), (5.0, 1.02041)] {
@@ -333,7 +333,7 @@ mod tests {
 
     #[test]
     fn newtonian_self_check_values() {
-        // physics.md §2: centreline u/u₀ against νt/L².
+        // Check values (docs/validation.md): centreline u/u₀ against νt/L².
         let c = seed_channel(Constitutive::Newtonian, 0.1, 0.1, 0.1, 0.0);
         let nu = c.rheology.eta_s / c.density;
         for (s, want) in [(0.05, 0.370386), (0.1, 0.615353), (0.2, 0.856637), (0.5, 0.992578)] {
@@ -344,7 +344,7 @@ mod tests {
 
     #[test]
     fn steady_ptt_self_check_and_cubic() {
-        // physics.md §3: steady centreline 0.1157654 (ε = 0.25), 0.1118034 for Oldroyd-B.
+        // Check values (docs/validation.md): steady centreline 0.1157654 (ε = 0.25), 0.1118034 for Oldroyd-B.
         let ptt = seed_channel(Constitutive::PttLinear, 0.1, 0.1, 0.1, 0.25);
         assert!((ptt.steady_u(0.5) - 0.1157654).abs() < 1e-7, "{}", ptt.steady_u(0.5));
         let ob = seed_channel(Constitutive::OldroydB, 0.1, 0.1, 0.1, 0.0);

@@ -397,7 +397,7 @@ mod tests {
 
     #[test]
     fn seed_channel_physics() {
-        // physics.md §0: η = 1.118034, η_s = 0.111803, η_p = 1.006231, λ₁ = 0.894427, U = 0.111803.
+        // docs/validation.md, "Reference solutions": η = 1.118034, η_s = 0.111803, η_p = 1.006231, λ₁ = 0.894427, U = 0.111803.
         let c = Case::from_toml(CHANNEL, "t", "t", &[]).unwrap();
         let p = c.physics();
         for (got, want) in [

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 pub struct Fluid {
     /// Reference density ρ₀ [kg/m³].
     pub density: Real,
-    /// Sound speed c [m/s]; default: the 1 % density criterion (physics.md §7).
+    /// Sound speed c [m/s]; default: the 1 % density criterion (docs/validation.md, "Reference solutions", and `Physics::of`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sound_speed: Option<Real>,
     /// Background pressure p_b in units of c²ρ₀; default 0.01 for the channel, 0 for a free
