@@ -580,3 +580,28 @@ fn a_diverged_run_is_recorded_and_the_others_complete() {
     let status = std::fs::read_to_string(out.join("runs/time.dt=0.04/status.txt")).unwrap();
     assert!(status.starts_with("diverged\n"), "{status}");
 }
+
+/// A row runs in one process at a time: a second `sweep --run` of a running row (a job left over
+/// from a killed workflow) is refused instead of writing the same files.
+#[test]
+fn a_running_row_is_not_run_twice() {
+    let dir = scratch("plan_lock");
+    let o = bin()
+        .args(["sweep", "drop_axisymmetric", "--vary", "model.we=1", "--rate", "1e6", "--plan"])
+        .arg(&dir)
+        .args(["--set", "discretisation.spacing=5e-4"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut first = bin().args(["sweep", "--run"]).arg(&dir).arg("model.we=1").spawn().unwrap();
+    let probes = dir.join("runs/model.we=1/probes.csv");
+    let start = std::time::Instant::now();
+    while !probes.exists() && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let second = bin().args(["sweep", "--run"]).arg(&dir).arg("model.we=1").output().unwrap();
+    first.kill().unwrap();
+    first.wait().unwrap();
+    assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
+    assert!(stderr(&second).contains("is running in another process"), "{}", stderr(&second));
+}

@@ -150,6 +150,17 @@ pub fn run_row(dir: &Path, id: &str, frames: bool, progress: &Progress) -> Resul
     let case = plan.case_of(row).map_err(SweepError::Invalid)?;
     let out = dir.join(row.dir());
     std::fs::create_dir_all(&out).map_err(|e| SweepError::Output(format!("{}: {e}", out.display())))?;
+    // One process a run: a second --run of the row (a job left over from a killed workflow) would
+    // write the same files. The lock goes with the process, also when it is killed.
+    let lock = out.join(".lock");
+    let held =
+        std::fs::File::create(&lock).map_err(|e| SweepError::Output(format!("{}: {e}", lock.display())))?;
+    if let Err(e) = held.try_lock() {
+        return Err(SweepError::Input(format!(
+            "run {id} is running in another process (it holds {}): {e}",
+            lock.display()
+        )));
+    }
     let status = out.join(STATUS_FILE);
     if status.exists() {
         std::fs::remove_file(&status)
