@@ -50,7 +50,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
     };
     // (σ/ρ², R, p′/ρ²) of particle n.
     let stress = |n: usize| {
-        let rho = layout.density(n, state, eos.rho0);
+        let rho = layout.placed(n, state, eos.rho0).2;
         let (source, ghost) = layout.source(n);
         let (p, tau) = match layout.origin(source) {
             Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),

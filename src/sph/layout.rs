@@ -161,13 +161,25 @@ impl<'a> Layout<'a> {
     /// Position and velocity of particle n: the fluid's, a dummy's (at rest with its wall), a
     /// mirror's (§3.1: mirrored position, v_m = 2v_o − v_i), or the reflection of a ghost's source.
     pub fn motion(&self, n: usize, state: &FluidState) -> (DVec2, DVec2) {
-        let (x, v) = match self.origin(n) {
-            Origin::Fluid(i) => (state.x[i], state.v[i]),
-            Origin::Wall(wall, k) => (wall.particles[k], wall.velocity),
-            Origin::Mirror(i, wall) => (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i])),
+        let (x, v, _) = self.placed(n, state, 0.0);
+        (x, v)
+    }
+
+    /// Position, velocity and ρ of particle n ([`Self::motion`]; ρ the fluid's, ρ₀ on the wall
+    /// dummies, the source's on a mirror or a ghost), its origin found once.
+    pub fn placed(&self, n: usize, state: &FluidState, rho0: Real) -> (DVec2, DVec2, Real) {
+        if n < self.n_fluid {
+            return (state.x[n], state.v[n], state.rho[n]);
+        }
+        let (source, ghost) = self.source(n);
+        let (x, v, rho) = match self.origin(source) {
+            Origin::Fluid(i) => (state.x[i], state.v[i], state.rho[i]),
+            Origin::Wall(wall, k) => (wall.particles[k], wall.velocity, rho0),
+            Origin::Mirror(i, wall) => {
+                (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i]), state.rho[i])
+            }
         };
-        let ghost = self.source(n).1;
-        (self.reflected(ghost, x, Axisymmetry::reflect), self.reflected(ghost, v, Axisymmetry::reflect))
+        (self.reflected(ghost, x, Axisymmetry::reflect), self.reflected(ghost, v, Axisymmetry::reflect), rho)
     }
 
     /// Plane mass μ of particle n in an axisymmetric run: M/(2πr̃) for the fluid, its source's for
@@ -176,14 +188,6 @@ impl<'a> Layout<'a> {
         match self.origin(n) {
             Origin::Fluid(i) | Origin::Mirror(i, _) => axis.plane_mass(state.ring_mass[i], state.x[i]),
             Origin::Wall(..) => mass,
-        }
-    }
-
-    /// ρ of particle n: the fluid's, ρ₀ on the wall dummies, the source's on a mirror.
-    pub fn density(&self, n: usize, state: &FluidState, rho0: Real) -> Real {
-        match self.origin(n) {
-            Origin::Fluid(i) | Origin::Mirror(i, _) => state.rho[i],
-            Origin::Wall(..) => rho0,
         }
     }
 
@@ -248,14 +252,21 @@ pub(super) fn assemble(team: &Team, params: &Params, mass: Real, state: &FluidSt
             }
         });
     }
-    let mu = &s.mu;
-    let runs =
-        leaves(&mut s.x).zip(s.v.chunks_mut(LEAF)).zip(s.rho.chunks_mut(LEAF)).zip(s.volume.chunks_mut(LEAF));
-    team.for_each(runs, |((((n0, x), v), rho), volume)| {
-        for (n, (((x, v), rho), volume)) in (n0..).zip(x.iter_mut().zip(v).zip(rho).zip(volume)) {
-            (*x, *v) = layout.motion(n, state);
-            *rho = layout.density(n, state, params.eos.rho0);
-            *volume = if axis.is_some() { mu[n] } else { mass } / *rho;
+    // The fluid as it is, then the dummies, mirrors and ghosts placed from their sources.
+    let nf = s.n_fluid;
+    s.x[..nf].copy_from_slice(&state.x);
+    s.v[..nf].copy_from_slice(&state.v);
+    s.rho[..nf].copy_from_slice(&state.rho);
+    let images = leaves(&mut s.x[nf..]).zip(s.v[nf..].chunks_mut(LEAF)).zip(s.rho[nf..].chunks_mut(LEAF));
+    team.for_each(images, |(((n0, x), v), rho)| {
+        for (n, ((x, v), rho)) in (nf + n0..).zip(x.iter_mut().zip(v).zip(rho)) {
+            (*x, *v, *rho) = layout.placed(n, state, params.eos.rho0);
+        }
+    });
+    let (mu, rho) = (&s.mu, &s.rho);
+    team.for_each(leaves(&mut s.volume), |(n0, volume)| {
+        for (n, volume) in (n0..).zip(volume) {
+            *volume = if axis.is_some() { mu[n] } else { mass } / rho[n];
         }
     });
     if axis.is_some() {
