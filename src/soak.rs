@@ -51,13 +51,14 @@ pub fn soak(
 /// The soak's figures of the channel's state.
 fn drift(solver: &Solver, height: Real, m0: Real, rho0: Real) -> SoakReport {
     let profile = crate::analysis::probes::channel_profile(solver, height, 40);
-    let n = profile.len();
-    let tau_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[2].abs())).max(1e-300);
-    let u_max = profile.iter().fold(0.0, |a: Real, p| a.max(p[1].abs())).max(1e-300);
+    let (u, tau_xy): (Vec<Real>, Vec<Real>) = profile.iter().map(|&[_, u, tau_xy, ..]| (u, tau_xy)).unzip();
+    let largest = |v: &[Real]| v.iter().fold(0.0, |a: Real, x| a.max(x.abs())).max(1e-300);
+    let (tau_max, u_max) = (largest(&tau_xy), largest(&u));
+    // u is even and τ_xy odd about the centreline: compare each row with its mirror row.
     let (mut ta, mut ua) = (0.0, 0.0);
-    for k in 0..n {
-        ta = Real::max(ta, (profile[k][2] + profile[n - 1 - k][2]).abs() / tau_max);
-        ua = Real::max(ua, (profile[k][1] - profile[n - 1 - k][1]).abs() / u_max);
+    for (k, m) in (0..u.len()).zip((0..u.len()).rev()) {
+        ta = Real::max(ta, (tau_xy[k] + tau_xy[m]).abs() / tau_max);
+        ua = Real::max(ua, (u[k] - u[m]).abs() / u_max);
     }
     let s = &solver.state;
     SoakReport {

@@ -1,7 +1,7 @@
 //! Planar Poiseuille start-up against the analytical solutions (docs/validation.md, "Reference solutions").
 //! Each test states its tolerance; all run the seed geometry (0.2 × 1, r₀ = 0.02, h = 0.9 r₀).
 
-use ptt_sph::analysis::analytical::{Channel, LineReference};
+use ptt_sph::analysis::analytical::{LineFlow, LineReference};
 use ptt_sph::analysis::probes::Reference;
 use ptt_sph::case::Case;
 use ptt_sph::run::reference_of;
@@ -52,7 +52,7 @@ fn linear_ptt_reaches_the_steady_cubic() {
     // the Cruz–Pinho–Oliveira cubic at its height.
     let c = case("cases/poiseuille_ptt.toml", &["time.end=6"]);
     let Some(Reference::Line(line)) = reference_of(&c) else { panic!("PTT reference") };
-    let steady: &Channel = &line.channel;
+    let steady: &LineFlow = &line.flow;
     let (samples, solver) = run_centreline(&c, 1000);
     let u_c = samples.last().map(|s| s.1).unwrap_or_default();
     assert!((u_c / 0.1157654 - 1.0).abs() < 0.01, "steady centreline {u_c}");
@@ -70,7 +70,7 @@ fn linear_ptt_transient_follows_the_line_reference() {
     // method-of-lines reference agrees with Waters & King to 2e-4 U at ε = 0, see analytical.rs).
     let c = case("cases/poiseuille_ptt.toml", &["time.end=3"]);
     let Some(Reference::Line(mut line)) = reference_of(&c) else { panic!("PTT reference") };
-    let u = line.channel.u0();
+    let u = line.flow.u0();
     let (samples, _) = run_centreline(&c, 20);
     let mut worst: Real = 0.0;
     for &(t, u_sph) in &samples {
@@ -137,5 +137,5 @@ fn line_reference_is_reachable_from_a_case() {
     let c = case("cases/poiseuille_ptt.toml", &[]);
     let Some(Reference::Line(line)) = reference_of(&c) else { panic!() };
     let l: &LineReference = &line;
-    assert!((l.channel.steady_u(0.5) - 0.1157654).abs() < 1e-6);
+    assert!((l.flow.steady_u(0.5) - 0.1157654).abs() < 1e-6);
 }

@@ -6,11 +6,11 @@ use crate::models::{Constitutive, Rheology};
 use crate::sph::Real;
 use std::f64::consts::PI;
 
-/// Parameters of a channel start-up problem in physical units.
+/// A start-up flow along x in physical units: a channel 0 < y < L, or a pipe of radius R.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Channel {
-    /// Channel height L [m].
-    pub height: Real,
+pub struct LineFlow {
+    /// The channel's height L, or the pipe's radius R ([`LineReference::pipe`]) [m].
+    pub span: Real,
     /// Body force per unit mass F [m/s²].
     pub body_force: Real,
     /// Density ρ [kg/m³].
@@ -18,20 +18,20 @@ pub struct Channel {
     pub rheology: Rheology,
 }
 
-impl Channel {
+impl LineFlow {
     fn eta(&self) -> Real {
         self.rheology.eta_s + self.rheology.eta_p
     }
 
     /// Steady Newtonian centreline velocity U₀ = ρFL²/(8η).
     pub fn u0(&self) -> Real {
-        self.density * self.body_force * self.height.powi(2) / (8.0 * self.eta())
+        self.density * self.body_force * self.span.powi(2) / (8.0 * self.eta())
     }
 
     /// Newtonian start-up (Morris, Fox & Zhu 1997, sign corrected), with ν = η/ρ:
     /// u = (F/2ν) y(L−y) − Σ 4FL²/(νπ³N³) sin(Nπy/L) exp(−N²π²νt/L²), N = 2n+1.
     pub fn newtonian_u(&self, y: Real, t: Real) -> Real {
-        let (l, f) = (self.height, self.body_force);
+        let (l, f) = (self.span, self.body_force);
         let nu = self.eta() / self.density;
         let mut u = f / (2.0 * nu) * y * (l - y);
         for n in 0..4000 {
@@ -50,8 +50,8 @@ impl Channel {
     pub fn oldroyd_b_u(&self, y: Real, t: Real) -> Real {
         let eta = self.eta();
         let beta = self.rheology.eta_s / eta;
-        let e = self.rheology.lambda * eta / (self.density * self.height.powi(2));
-        let (ys, ts) = (y / self.height, eta * t / (self.density * self.height.powi(2)));
+        let e = self.rheology.lambda * eta / (self.density * self.span.powi(2));
+        let (ys, ts) = (y / self.span, eta * t / (self.density * self.span.powi(2)));
         let x = ts / (2.0 * e);
         let mut sum = 0.0;
         for n in 0..4000 {
@@ -80,7 +80,7 @@ impl Channel {
 
     /// Total shear stress of steady flow T(y) = ρF(L/2 − y).
     fn total_shear(&self, y: Real) -> Real {
-        self.density * self.body_force * (0.5 * self.height - y)
+        self.density * self.body_force * (0.5 * self.span - y)
     }
 
     /// Steady polymer shear stress of linear PTT with solvent (Cruz, Pinho & Oliveira 2005):
@@ -117,7 +117,7 @@ impl Channel {
     /// Steady velocity u(y) = ∫₀^y (T − τ_xy)/η_s ds (Simpson's rule, 2000 intervals).
     /// The linear PTT form is exact for `PttLinear` and Oldroyd-B; needs η_s > 0.
     pub fn steady_u(&self, y: Real) -> Real {
-        let y = y.min(self.height - y); // symmetric about the centreline
+        let y = y.min(self.span - y); // symmetric about the centreline
         let n = 2000;
         let dy = y / n as Real;
         let rate = |s: Real| (self.total_shear(s) - self.steady_tau_xy(s)) / self.rheology.eta_s;
@@ -142,12 +142,12 @@ impl Channel {
 /// ρu_t = ρF + η_s u_yy + ∂_y τ_xy, λ₁τ_xy,t + fτ_xy = η_p u_y, λ₁τ_xx,t + fτ_xx = 2λ₁u_y τ_xy,
 /// with f = f(τ_xx) and τ_yy = 0. Staggered second-order finite differences (u on nodes, τ on
 /// cell centres) and classical RK4 in time. In a pipe ([`LineReference::pipe`]; y = r from the
-/// axis, `height` = R) the momentum equation is ρu_t = ρF + (1/r)∂_r(r(η_s u_r + τ_rz)) in finite
+/// axis, `span` = R) the momentum equation is ρu_t = ρF + (1/r)∂_r(r(η_s u_r + τ_rz)) in finite
 /// volumes, with the axis node's volume the disc r < Δr/2, and τ_rr = τ_θθ = 0.
 #[derive(Clone, Debug)]
 pub struct LineReference {
-    pub channel: Channel,
-    /// A pipe (axis at y = 0, wall at y = height) rather than a channel (walls at both ends).
+    pub flow: LineFlow,
+    /// A pipe (axis at y = 0, wall at y = span) rather than a channel (walls at both ends).
     pub cylindrical: bool,
     cells: usize,
     /// u at nodes y_j = jΔy, j = 0..=cells (u₀ = u_N = 0).
@@ -176,9 +176,9 @@ impl LineReference {
         (self.time, self.u, self.tau) = (saved.time, saved.u, saved.tau);
     }
 
-    pub fn new(channel: Channel, cells: usize) -> Self {
+    pub fn new(flow: LineFlow, cells: usize) -> Self {
         Self {
-            channel,
+            flow,
             cylindrical: false,
             cells,
             u: vec![0.0; cells + 1],
@@ -187,18 +187,18 @@ impl LineReference {
         }
     }
 
-    /// The pipe of radius `pipe.height` (the axis at y = 0).
-    pub fn pipe(pipe: Channel, cells: usize) -> Self {
+    /// The pipe of radius `pipe.span` (the axis at y = 0).
+    pub fn pipe(pipe: LineFlow, cells: usize) -> Self {
         Self { cylindrical: true, ..Self::new(pipe, cells) }
     }
 
     fn dy(&self) -> Real {
-        self.channel.height / self.cells as Real
+        self.flow.span / self.cells as Real
     }
 
     /// A stable step: a fifth of the explicit diffusion limit and of the elastic-wave crossing time.
     pub fn stable_dt(&self) -> Real {
-        let c = &self.channel;
+        let c = &self.flow;
         let r = c.rheology;
         let dy = self.dy();
         // The pipe's axis node diffuses twice as fast as an interior node.
@@ -211,7 +211,7 @@ impl LineReference {
     }
 
     fn rates(&self, u: &[Real], tau: &[(Real, Real)]) -> (Vec<Real>, Vec<(Real, Real)>) {
-        let c = &self.channel;
+        let c = &self.flow;
         let r = c.rheology;
         let dy = self.dy();
         let polymer = r.has_polymer();
@@ -300,13 +300,13 @@ impl LineReference {
 }
 
 /// The seed channel's rheology for Re, We, β, ε with ρ = F = L = 1 (docs/validation.md).
-pub fn seed_channel(model: Constitutive, re: Real, we: Real, beta: Real, epsilon: Real) -> Channel {
+pub fn seed_channel(model: Constitutive, re: Real, we: Real, beta: Real, epsilon: Real) -> LineFlow {
     let eta = (1.0 / (8.0 * re)).sqrt();
     let u = 1.0 / (8.0 * eta);
     let (eta_s, eta_p) =
         if model == Constitutive::Newtonian { (eta, 0.0) } else { (beta * eta, (1.0 - beta) * eta) };
-    Channel {
-        height: 1.0,
+    LineFlow {
+        span: 1.0,
         body_force: 1.0,
         density: 1.0,
         rheology: Rheology::of(model, eta_s, eta_p, we / u, epsilon),
@@ -376,7 +376,7 @@ mod tests {
         let pipe_of = |model, epsilon| {
             let eta = (1.0 / (4.0 * 0.1_f64)).sqrt();
             let rheology = Rheology::of(model, 0.1 * eta, 0.9 * eta, 0.1 * 4.0 * eta, epsilon);
-            Channel { height: 1.0, body_force: 1.0, density: 1.0, rheology }
+            LineFlow { span: 1.0, body_force: 1.0, density: 1.0, rheology }
         };
         let ob = pipe_of(Constitutive::OldroydB, 0.0);
         let exact = crate::analysis::pipe::Pipe::new(1.0, 1.0, 1.0, ob.rheology);

@@ -1,6 +1,6 @@
 //! What a run measures: point values and profiles in the channel, width and centroid of the drop.
 
-use super::analytical::{Channel, LineReference, LineState};
+use super::analytical::{LineFlow, LineReference, LineState};
 use super::pipe::Pipe;
 use crate::sph::neighbours::NeighbourList;
 use crate::sph::{Image, Real, Solver};
@@ -52,9 +52,9 @@ fn channel_line_average(solver: &Solver, mirrors: &[Image], y: Real) -> (DVec2, 
 /// The exact or reference solution a channel run is compared with.
 pub enum Reference {
     /// Morris et al. series.
-    Newtonian(Channel),
+    Newtonian(LineFlow),
     /// Waters & King.
-    OldroydB(Channel),
+    OldroydB(LineFlow),
     /// 1-D method of lines (no analytical transient exists for PTT).
     Line(Box<LineReference>),
     /// Pipe start-up, Oldroyd-B or Newtonian: the Bessel-mode sum (Waters & King's pipe case).

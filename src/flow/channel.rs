@@ -4,7 +4,7 @@
 use super::periodic_box;
 use super::{Flow, Measure, Plot, Scales, Setup, table_of};
 use crate::analysis::Table;
-use crate::analysis::analytical::{Channel as Exact, LineReference};
+use crate::analysis::analytical::{LineFlow, LineReference};
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::check::CaseError;
 use crate::models::{Constitutive, Rheology};
@@ -87,7 +87,7 @@ impl Flow for Channel {
     /// Morris et al.'s series (Newtonian), Waters & King (Oldroyd-B), and the 1-D method of lines
     /// where no analytical transient exists (PTT).
     fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
-        let channel = Exact { height: self.height, body_force: self.body_force, density, rheology };
+        let channel = LineFlow { span: self.height, body_force: self.body_force, density, rheology };
         Some(match rheology.model() {
             Constitutive::Newtonian => Reference::Newtonian(channel),
             Constitutive::OldroydB => Reference::OldroydB(channel),

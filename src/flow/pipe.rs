@@ -5,7 +5,7 @@
 use super::periodic_box;
 use super::{Flow, Measure, Plot, Scales, Setup, table_of};
 use crate::analysis::Table;
-use crate::analysis::analytical::{Channel as Line, LineReference};
+use crate::analysis::analytical::{LineFlow, LineReference};
 use crate::analysis::pipe::Pipe as Exact;
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::check::CaseError;
@@ -99,7 +99,7 @@ impl Flow for Pipe {
                 Reference::Pipe(Box::new(Exact::new(self.radius, self.body_force, density, rheology)))
             }
             _ => {
-                let pipe = Line { height: self.radius, body_force: self.body_force, density, rheology };
+                let pipe = LineFlow { span: self.radius, body_force: self.body_force, density, rheology };
                 Reference::Line(Box::new(LineReference::pipe(pipe, 200)))
             }
         })

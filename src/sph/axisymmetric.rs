@@ -107,9 +107,9 @@ impl Axisymmetry {
         d * self.radial * (1.0 / (rho * self.regularised_radius(x)))
     }
 
-    /// The weight r_j/r̃_i of neighbour j's stress in the momentum pair sum (module note).
+    /// r_j/r̃_i: the weight of neighbour j's acoustic pressure in the momentum pair sum (module note).
     #[inline]
-    pub fn pair_weight(&self, x_i: DVec2, x_j: DVec2) -> Real {
+    pub fn radius_ratio(&self, x_i: DVec2, x_j: DVec2) -> Real {
         self.radius(x_j) / self.regularised_radius(x_i)
     }
 }

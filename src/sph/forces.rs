@@ -100,7 +100,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
 fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &PairSums, i: usize) -> DVec2 {
     let (rho, eta_s) = (state.rho[i], params.rheology.eta_s);
     let deviator = (sums.k + sums.k.transpose()) * eta_s + state.tau[i];
-    let hoop_deviator = 2.0 * eta_s * sums.hoop + state.tau_hoop[i];
+    let hoop_deviator = 2.0 * eta_s * sums.k_hoop + state.tau_hoop[i];
     let p_acoustic = params.eos.pressure(rho) - params.eos.p_b;
     axis.hoop_acceleration(state.x[i], rho, deviator, hoop_deviator, p_acoustic)
 }
@@ -147,7 +147,7 @@ fn momentum_of<const AXISYMMETRIC: bool>(
         let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
         let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
         if let Some(axis) = axis {
-            m_ij -= DMat2::IDENTITY * ((axis.pair_weight(s.x[i], s.x[j]) - 1.0) * s.p_acoustic_rho2[j]);
+            m_ij -= DMat2::IDENTITY * ((axis.radius_ratio(s.x[i], s.x[j]) - 1.0) * s.p_acoustic_rho2[j]);
         }
         if let Some(factor) = pair_factor {
             let f = if AXISYMMETRIC {

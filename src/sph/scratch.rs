@@ -70,7 +70,7 @@ pub(super) struct PairSums {
     /// the plane masses inside the sum, so the acceleration itself.
     pub viscous: DVec2,
     /// k_θθ = v_r/r (axisymmetric runs; zero otherwise and on the wall dummies).
-    pub hoop: Real,
+    pub k_hoop: Real,
 }
 
 /// Kernel values of one pair, computed once per evaluation and used by every pass.

@@ -132,7 +132,7 @@ impl FluidState {
             });
         } else {
             // The same midpoint rule on (τ, τ_θθ) together.
-            let rate = |t: &PairSums, tau, hoop| rheology.axisymmetric_stress_rate(t.k, t.hoop, tau, hoop);
+            let rate = |t: &PairSums, tau, hoop| rheology.axisymmetric_stress_rate(t.k, t.k_hoop, tau, hoop);
             let fluid_leaves = rho
                 .chunks_mut(LEAF)
                 .zip(tau.chunks_mut(LEAF))
