@@ -97,6 +97,10 @@ fn pause_and_restart_send_their_commands() {
 
 #[test]
 fn the_window_matches_its_snapshot() {
+    // egui_kittest rewrites a differing snapshot when UPDATE_SNAPSHOTS is set, and the test then
+    // passes: under CI that would check nothing, so it is refused there (frames.rs ignores it).
+    let update = std::env::var("UPDATE_SNAPSHOTS").is_ok_and(|v| !v.is_empty() && v != "0");
+    assert!(!(update && std::env::var_os("CI").is_some()), "UPDATE_SNAPSHOTS is set under CI: unset it");
     let (app, _commands) = explorer();
     let mut h = harness(app);
     h.run();
