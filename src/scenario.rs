@@ -70,7 +70,7 @@ fn numerics(case: &Case) -> Params {
         body_force: DVec2::from(phys.body_force),
         artificial_stress: case.artificial_stress().solver_form(),
         pair_weight: case.artificial_stress().pair_weight,
-        artificial_viscosity: case.fluid().artificial_viscosity.unwrap_or(0.0),
+        artificial_viscosity: case.physics().artificial_viscosity,
         periodic: None,
         axisymmetry: None,
         walls: Vec::new(),

@@ -27,6 +27,8 @@ pub struct Physics {
     pub sound_speed: Real,
     /// Background pressure p_b [Pa].
     pub background_pressure: Real,
+    /// Artificial viscosity α (Monaghan 1992; 0 unless the case gives one).
+    pub artificial_viscosity: Real,
     /// Largest speed expected, used by the 1 % criterion [m/s].
     pub expected_max_speed: Real,
     /// Body force per unit mass [m/s²].
@@ -80,6 +82,7 @@ impl Physics {
             epsilon,
             sound_speed: c,
             background_pressure: p_b,
+            artificial_viscosity: fluid.artificial_viscosity.unwrap_or(0.0),
             expected_max_speed: v_max,
             body_force: force,
         }
