@@ -1,7 +1,7 @@
 //! The explorer driven by label with egui_kittest, from a fixed frame (no live solver thread).
 
 use egui::accesskit::Role;
-use egui_kittest::{Harness, kittest::Queryable as _};
+use egui_kittest::{Harness, kittest::NodeT as _, kittest::Queryable as _};
 use ptt_sph::case::Case;
 use ptt_sph::render::{FrameSettings, Snapshot, render};
 use ptt_sph::run::simulate;
@@ -75,6 +75,38 @@ fn each_slider_reaches_the_solver() {
             _ => m.re,
         };
         assert!((got - value).abs() < 1e-9, "{label}: solver got {got}, slider set {value}");
+    }
+}
+
+/// A parameter the chosen model does not read is greyed out: Oldroyd-B has no ε, Newtonian
+/// neither We nor β; the model change sent to the solver leaves those keys alone.
+#[test]
+fn sliders_the_model_does_not_use_are_greyed_out() {
+    let (app, commands) = explorer();
+    let mut h = harness(app);
+    h.run();
+    let disabled = |h: &Harness<'static, Explorer>, label: &str| {
+        h.get_by_role_and_label(Role::Slider, label).accesskit_node().is_disabled()
+    };
+    assert!(!disabled(&h, "ε") && !disabled(&h, "We") && !disabled(&h, "β"), "PTT reads all three");
+    for (model, greyed, live) in
+        [("Oldroyd-B", &["ε"][..], &["We", "β", "Re"][..]), ("Newtonian", &["ε", "We", "β"], &["Re"])]
+    {
+        h.get_by_role_and_label(Role::ComboBox, "model").click();
+        h.run();
+        h.get_by_label(model).click();
+        h.run();
+        for label in greyed {
+            assert!(disabled(&h, label), "{model}: {label} should be greyed");
+        }
+        for label in live {
+            assert!(!disabled(&h, label), "{model}: {label} should be live");
+        }
+        let sent: Vec<Command> = commands.try_iter().collect();
+        assert!(
+            matches!(sent.last(), Some(Command::SetModel(m)) if m.constitutive.to_string() == model),
+            "{sent:?}"
+        );
     }
 }
 

@@ -41,16 +41,19 @@ impl ModelChange {
     /// The case with this change applied, validated.
     pub fn apply_to(&self, case: &Case) -> Result<Case, crate::case::CaseError> {
         let a = &self.artificial_stress;
-        let sets = [
-            format!("model.constitutive={}", serde_name(&self.constitutive)),
-            format!("model.epsilon={}", self.epsilon),
-            format!("model.we={}", self.we),
-            format!("model.re={}", self.re),
-            format!("model.beta={}", self.beta),
-            format!("artificial_stress.form={}", a.form),
-            format!("artificial_stress.coefficient={}", a.coefficient),
-            format!("artificial_stress.pair_weight={}", a.pair_weight),
-        ];
+        // The keys the chosen model reads; the others keep what the case has.
+        let uses = |name: &str| self.constitutive.unit().keys().iter().any(|k| k.name == name);
+        let own = [("epsilon", self.epsilon), ("we", self.we), ("beta", self.beta)];
+        let sets: Vec<String> = [format!("model.constitutive={}", serde_name(&self.constitutive))]
+            .into_iter()
+            .chain(own.iter().filter(|(k, _)| uses(k)).map(|(k, v)| format!("model.{k}={v}")))
+            .chain([
+                format!("model.re={}", self.re),
+                format!("artificial_stress.form={}", a.form),
+                format!("artificial_stress.coefficient={}", a.coefficient),
+                format!("artificial_stress.pair_weight={}", a.pair_weight),
+            ])
+            .collect();
         case.with_overrides(&sets)
     }
 }

@@ -10,12 +10,7 @@ impl Explorer {
         ui.heading("Rheology");
         let mut m = self.controls.model.clone();
         egui::ComboBox::from_label("model").selected_text(m.constitutive.to_string()).show_ui(ui, |ui| {
-            for v in [
-                Constitutive::Newtonian,
-                Constitutive::OldroydB,
-                Constitutive::PttLinear,
-                Constitutive::PttExponential,
-            ] {
+            for v in Constitutive::ALL {
                 ui.selectable_value(&mut m.constitutive, v, v.to_string());
             }
         });
@@ -29,12 +24,19 @@ impl Explorer {
             )
         });
         let scales = scales.unwrap_or_default();
-        ui.add(egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"))
-            .on_hover_text("PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)");
-        ui.add(egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"))
-            .on_hover_text(format!("Weissenberg number We = λ₁U/L, with {scales}"));
-        ui.add(egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"))
-            .on_hover_text("viscosity ratio β = η_s/η, η = η_s + η_p");
+        // A parameter the model does not read is shown greyed, with the reason.
+        let unit = m.constitutive.unit();
+        let uses = |name: &str| unit.keys().iter().any(|k| k.name == name);
+        let unused = format!("not used by the {} model", m.constitutive);
+        ui.add_enabled(uses("epsilon"), egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"))
+            .on_hover_text("PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)")
+            .on_disabled_hover_text(format!("ε: {unused}"));
+        ui.add_enabled(uses("we"), egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"))
+            .on_hover_text(format!("Weissenberg number We = λ₁U/L, with {scales}"))
+            .on_disabled_hover_text(format!("We: {unused}"));
+        ui.add_enabled(uses("beta"), egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"))
+            .on_hover_text("viscosity ratio β = η_s/η, η = η_s + η_p")
+            .on_disabled_hover_text(format!("β: {unused}: the whole viscosity is the solvent's"));
         ui.add(egui::Slider::new(&mut m.re, 0.01..=100.0).logarithmic(true).text("Re"))
             .on_hover_text(format!("Reynolds number Re = ρUL/η, with {scales}"));
         ui.label("artificial stress");
