@@ -2,7 +2,7 @@
 //! (the seed's §4.1). Point 1 is y = L/4, point 2 the centreline.
 
 use super::periodic_box;
-use super::{Flow, Measure, Plot, Scales, Setup, table_of};
+use super::{CaseButton, Flow, Measure, Plot, Scales, Setup, table_of};
 use crate::analysis::Table;
 use crate::analysis::analytical::{LineFlow, LineReference};
 use crate::analysis::probes::{self, ProbeRow, Reference};
@@ -12,6 +12,9 @@ use crate::sph::walls::wall_row;
 use crate::sph::{PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+
+/// The explorer's channel button.
+pub const BUTTONS: [CaseButton; 1] = [CaseButton { label: "Channel", case: "poiseuille_ptt", sets: &[] }];
 
 /// The channel's table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! `[drop]`: a drop falling onto a rigid plate at y = 0 (the seed's §4.2): planar (an endless
 //! liquid cylinder) or round (axisymmetric about x = 0, only r = x ≥ 0 simulated).
 
-use super::{Flow, Measure, Plot, Scales, Setup, Switch, table_of};
+use super::{CaseButton, Flow, Measure, Plot, Scales, Setup, Switch, table_of};
 use crate::analysis::Table;
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::analysis::spreading::spreading;
@@ -31,6 +31,13 @@ impl std::fmt::Display for Symmetry {
         })
     }
 }
+
+/// The explorer's drop buttons, at the explorer's resolution.
+pub const BUTTONS: [CaseButton; 3] = [
+    CaseButton { label: "Drop (PTT)", case: "drop_ptt", sets: &["discretisation.spacing=5e-4"] },
+    CaseButton { label: "Drop (Newtonian)", case: "drop_newtonian", sets: &["discretisation.spacing=5e-4"] },
+    CaseButton { label: "Drop (round)", case: "drop_axisymmetric", sets: &["discretisation.spacing=5e-4"] },
+];
 
 /// The drop's table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

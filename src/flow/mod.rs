@@ -187,17 +187,28 @@ pub struct Switch {
     pub values: &'static [(&'static str, &'static str, &'static str)],
 }
 
-/// A flow a case file can name: its table and how it is read.
+/// A flow a case file can name: its table, how it is read, and the shipped cases of it that the
+/// explorer offers as buttons.
 pub struct FlowKind {
     pub table: &'static str,
     pub parse: fn(toml::Table) -> Result<Arc<dyn Flow>, String>,
+    pub buttons: &'static [CaseButton],
+}
+
+/// A shipped case as an explorer button: its label, the built-in case and the overrides it opens
+/// with (a resolution that runs at interactive speed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaseButton {
+    pub label: &'static str,
+    pub case: &'static str,
+    pub sets: &'static [&'static str],
 }
 
 /// Every flow a case file can name: one line per flow.
 pub const FLOWS: &[FlowKind] = &[
-    FlowKind { table: "channel", parse: parse::<channel::Channel> },
-    FlowKind { table: "pipe", parse: parse::<pipe::Pipe> },
-    FlowKind { table: "drop", parse: parse::<drop::Drop> },
+    FlowKind { table: "drop", parse: parse::<drop::Drop>, buttons: &drop::BUTTONS },
+    FlowKind { table: "channel", parse: parse::<channel::Channel>, buttons: &channel::BUTTONS },
+    FlowKind { table: "pipe", parse: parse::<pipe::Pipe>, buttons: &pipe::BUTTONS },
 ];
 
 /// Reads a flow's table into its struct.

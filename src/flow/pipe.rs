@@ -3,7 +3,7 @@
 //! keep the channel's names: point 2 on the axis, point 1 at r = R/2, τ_xy = τ_rz.
 
 use super::periodic_box;
-use super::{Flow, Measure, Plot, Scales, Setup, table_of};
+use super::{CaseButton, Flow, Measure, Plot, Scales, Setup, table_of};
 use crate::analysis::Table;
 use crate::analysis::analytical::{LineFlow, LineReference};
 use crate::analysis::pipe::Pipe as Exact;
@@ -13,6 +13,9 @@ use crate::models::{Constitutive, Rheology};
 use crate::sph::{Axisymmetry, PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
+
+/// The explorer's pipe button.
+pub const BUTTONS: [CaseButton; 1] = [CaseButton { label: "Pipe", case: "pipe_ptt", sets: &[] }];
 
 /// The pipe's table.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -9,23 +9,12 @@ impl Explorer {
     /// The case: the shipped cases' buttons, the flow's switches, the menu of built-in cases and a path to open.
     pub(super) fn case_ui(&mut self, ui: &mut egui::Ui) {
         ui.heading("Case");
-        ui.horizontal(|ui| {
-            if ui.button("Drop (PTT)").clicked() {
-                self.load("drop_ptt", &["discretisation.spacing=5e-4"]);
-            }
-            if ui.button("Drop (Newtonian)").clicked() {
-                self.load("drop_newtonian", &["discretisation.spacing=5e-4"]);
-            }
-            if ui.button("Channel").clicked() {
-                self.load("poiseuille_ptt", &[]);
-            }
-        });
-        ui.horizontal(|ui| {
-            if ui.button("Drop (round)").clicked() {
-                self.load("drop_axisymmetric", &["discretisation.spacing=5e-4"]);
-            }
-            if ui.button("Pipe").clicked() {
-                self.load("pipe_ptt", &[]);
+        // Each flow's shipped cases.
+        ui.horizontal_wrapped(|ui| {
+            for b in crate::flow::FLOWS.iter().flat_map(|f| f.buttons) {
+                if ui.button(b.label).clicked() {
+                    self.load(b.case, b.sets);
+                }
             }
         });
         self.switches_ui(ui);
