@@ -187,22 +187,21 @@ fn a_killed_run_leaves_whole_rows_and_whole_frames() {
     );
 }
 
+/// An in-process sweep of a coarse channel case (r₀ = 0.04, length 0.24) to `end`.
+fn coarse_channel_sweep(case: &str, vary: &str, out: &Path, end: f64) -> std::process::Output {
+    bin()
+        .args(["sweep", case, "--vary", vary, "--out"])
+        .arg(out)
+        .args(["--set", &format!("time.end={end}")])
+        .args(["--set", "channel.length=0.24", "--set", "discretisation.spacing=0.04"])
+        .output()
+        .unwrap()
+}
+
 #[test]
 fn a_tiny_sweep_writes_standalone_runs_and_a_combined_csv() {
     let out = scratch("sweep");
-    let o = bin()
-        .args(["sweep", "cases/poiseuille_ptt.toml", "--vary", "model.we=0.05,0.1", "--out"])
-        .arg(&out)
-        .args([
-            "--set",
-            "time.end=0.2",
-            "--set",
-            "channel.length=0.24",
-            "--set",
-            "discretisation.spacing=0.04",
-        ])
-        .output()
-        .unwrap();
+    let o = coarse_channel_sweep("cases/poiseuille_ptt.toml", "model.we=0.05,0.1", &out, 0.2);
     assert!(o.status.success(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
     let mut lines = csv.lines();
@@ -558,19 +557,7 @@ fn a_sweep_plan_is_stable_and_refuses_bad_input() {
 #[test]
 fn a_diverged_run_is_recorded_and_the_others_complete() {
     let out = scratch("sweep_diverged");
-    let o = bin()
-        .args(["sweep", "cases/poiseuille_oldroyd_b.toml", "--vary", "time.dt=0.04,0.001", "--out"])
-        .arg(&out)
-        .args([
-            "--set",
-            "time.end=0.5",
-            "--set",
-            "channel.length=0.24",
-            "--set",
-            "discretisation.spacing=0.04",
-        ])
-        .output()
-        .unwrap();
+    let o = coarse_channel_sweep("cases/poiseuille_oldroyd_b.toml", "time.dt=0.04,0.001", &out, 0.5);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     let results = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let rows: Vec<Vec<&str>> = results.lines().skip(1).map(|l| l.split(',').collect()).collect();
