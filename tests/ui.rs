@@ -78,8 +78,8 @@ fn each_slider_reaches_the_solver() {
     }
 }
 
-/// A parameter the chosen model does not read is greyed out: Oldroyd-B has no ε, Newtonian
-/// neither We nor β; the model change sent to the solver leaves those keys alone.
+/// A parameter the chosen model does not read is greyed out: PTT has no α, Oldroyd-B neither ε
+/// nor α, Giesekus no ε, Newtonian none but Re; the model change sent names the model.
 #[test]
 fn sliders_the_model_does_not_use_are_greyed_out() {
     let (app, commands) = explorer();
@@ -88,10 +88,14 @@ fn sliders_the_model_does_not_use_are_greyed_out() {
     let disabled = |h: &Harness<'static, Explorer>, label: &str| {
         h.get_by_role_and_label(Role::Slider, label).accesskit_node().is_disabled()
     };
-    assert!(!disabled(&h, "ε") && !disabled(&h, "We") && !disabled(&h, "β"), "PTT reads all three");
-    for (model, greyed, live) in
-        [("Oldroyd-B", &["ε"][..], &["We", "β", "Re"][..]), ("Newtonian", &["ε", "We", "β"], &["Re"])]
-    {
+    assert!(!disabled(&h, "ε") && !disabled(&h, "We") && !disabled(&h, "β"), "PTT reads ε, We, β");
+    assert!(disabled(&h, "α"), "PTT has no α");
+    let cases: [(&str, &[&str], &[&str]); 3] = [
+        ("Oldroyd-B", &["ε", "α"], &["We", "β", "Re"]),
+        ("Giesekus", &["ε"], &["α", "We", "β", "Re"]),
+        ("Newtonian", &["ε", "α", "We", "β"], &["Re"]),
+    ];
+    for (model, greyed, live) in cases {
         h.get_by_role_and_label(Role::ComboBox, "model").click();
         h.run();
         h.get_by_label(model).click();

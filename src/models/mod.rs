@@ -8,6 +8,7 @@
 //! variant of [`Constitutive`] and of [`Law`] with their arms below (docs/method.md, "Adding a
 //! model").
 
+pub mod giesekus;
 pub mod newtonian;
 pub mod oldroyd_b;
 pub mod ptt;
@@ -29,15 +30,18 @@ pub enum Constitutive {
     PttLinear,
     /// PTT with f = exp((ελ₁/η_p) tr τ).
     PttExponential,
+    /// Giesekus, with the mobility α.
+    Giesekus,
 }
 
 impl Constitutive {
     /// Every model, in the order menus list them.
-    pub const ALL: [Constitutive; 4] = [
+    pub const ALL: [Constitutive; 5] = [
         Constitutive::Newtonian,
         Constitutive::OldroydB,
         Constitutive::PttLinear,
         Constitutive::PttExponential,
+        Constitutive::Giesekus,
     ];
 
     /// The model's unit: the registration of each model.
@@ -47,6 +51,7 @@ impl Constitutive {
             Constitutive::OldroydB => &oldroyd_b::OldroydB,
             Constitutive::PttLinear => &ptt::Ptt(ptt::Kind::Linear),
             Constitutive::PttExponential => &ptt::Ptt(ptt::Kind::Exponential),
+            Constitutive::Giesekus => &giesekus::Giesekus,
         }
     }
 }
@@ -152,6 +157,9 @@ pub struct ModelFile {
     /// Viscosity ratio β = η_s/η in (0, 1].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub beta: Option<Real>,
+    /// Giesekus mobility α in [0, ½].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<Real>,
 }
 
 impl ModelFile {
@@ -161,13 +169,14 @@ impl ModelFile {
             "epsilon" => self.epsilon,
             "we" => self.we,
             "beta" => self.beta,
+            "alpha" => self.alpha,
             _ => None,
         }
     }
 
     /// The keys the table has besides `constitutive` and `re`.
     fn given(&self) -> impl Iterator<Item = &'static str> + '_ {
-        ["epsilon", "we", "beta"].into_iter().filter(|k| self.get(k).is_some())
+        ["epsilon", "we", "beta", "alpha"].into_iter().filter(|k| self.get(k).is_some())
     }
 
     /// Checks Re and every key the model reads; returns the warnings of the keys it does not read.
@@ -181,6 +190,11 @@ impl ModelFile {
         }
         let unused = self.given().filter(|k| unit.keys().iter().all(|key| key.name != *k));
         Ok(unused.map(|k| format!("model.{k} is not used by the {} model", self.constitutive)).collect())
+    }
+
+    /// (symbol, value) of each key the model reads, in its order (for captions and legends).
+    pub fn parameters(&self) -> Vec<(&'static str, Real)> {
+        self.constitutive.unit().keys().iter().map(|k| (k.symbol, k.shown(self))).collect()
     }
 
     /// The model's law in physical units (see [`Unit::law`]); the table must have been validated.
@@ -210,16 +224,21 @@ pub enum Law {
     OldroydB,
     /// PTT: the relaxation term scaled by f(tr τ).
     Ptt(ptt::PttLaw),
+    /// Giesekus: Oldroyd-B's rate − (α/η_p) τ·τ.
+    Giesekus { alpha: Real },
 }
 
 impl Rheology {
-    /// Newtonian, Oldroyd-B or PTT with these physical parameters (ε is PTT's alone).
-    pub fn of(model: Constitutive, eta_s: Real, eta_p: Real, lambda: Real, epsilon: Real) -> Self {
+    /// A model with these physical parameters; `parameter` is the model's own (PTT's ε,
+    /// Giesekus's α; unused by the others).
+    pub fn of(model: Constitutive, eta_s: Real, eta_p: Real, lambda: Real, parameter: Real) -> Self {
+        let epsilon = parameter;
         let law = match model {
             Constitutive::Newtonian => Law::Newtonian,
             Constitutive::OldroydB => Law::OldroydB,
             Constitutive::PttLinear => Law::Ptt(ptt::PttLaw { kind: ptt::Kind::Linear, epsilon }),
             Constitutive::PttExponential => Law::Ptt(ptt::PttLaw { kind: ptt::Kind::Exponential, epsilon }),
+            Constitutive::Giesekus => Law::Giesekus { alpha: parameter },
         };
         Self { eta_s, eta_p, lambda, law }
     }
@@ -230,6 +249,7 @@ impl Rheology {
             Law::Newtonian => Constitutive::Newtonian,
             Law::OldroydB => Constitutive::OldroydB,
             Law::Ptt(p) => p.model(),
+            Law::Giesekus { .. } => Constitutive::Giesekus,
         }
     }
 
@@ -249,7 +269,7 @@ impl Rheology {
     pub fn f(&self, trace: Real) -> Real {
         match self.law {
             Law::Ptt(p) => p.f(self, trace),
-            Law::Newtonian | Law::OldroydB => 1.0,
+            Law::Newtonian | Law::OldroydB | Law::Giesekus { .. } => 1.0,
         }
     }
 
@@ -258,7 +278,11 @@ impl Rheology {
         if !self.has_polymer() {
             return DMat2::ZERO;
         }
-        oldroyd_b::rate(self.eta_p, self.lambda, k, tau, self.f(tau.x_axis.x + tau.y_axis.y))
+        let rate = oldroyd_b::rate(self.eta_p, self.lambda, k, tau, self.f(tau.x_axis.x + tau.y_axis.y));
+        match self.law {
+            Law::Giesekus { alpha } => rate + giesekus::mobility(alpha, self.eta_p, tau),
+            _ => rate,
+        }
     }
 
     /// S11 in the meridian plane of an axisymmetric flow: the plane block as [`Self::stress_rate`]
@@ -276,7 +300,17 @@ impl Rheology {
         }
         let f = self.f(tau.x_axis.x + tau.y_axis.y + tau_hoop);
         let (eta_p, lambda) = (self.eta_p, self.lambda);
-        (oldroyd_b::rate(eta_p, lambda, k, tau, f), oldroyd_b::extra_rate(eta_p, lambda, k_hoop, tau_hoop, f))
+        let (plane, hoop) = (
+            oldroyd_b::rate(eta_p, lambda, k, tau, f),
+            oldroyd_b::extra_rate(eta_p, lambda, k_hoop, tau_hoop, f),
+        );
+        match self.law {
+            Law::Giesekus { alpha } => (
+                plane + giesekus::mobility(alpha, eta_p, tau),
+                hoop + giesekus::extra_mobility(alpha, eta_p, tau_hoop),
+            ),
+            _ => (plane, hoop),
+        }
     }
 }
 
@@ -305,6 +339,15 @@ mod tests {
         assert!(e.unwrap_err().to_string().contains("model.beta = 0: the viscosity ratio"));
         let e = table("constitutive = 'ptt-linear'\nepsilon = -1\nwe = 1\nre = 1\nbeta = 0.5").validate();
         assert!(e.unwrap_err().to_string().contains("must lie in [0, ∞)"));
+        // Giesekus: α in [0, ½], named with its range; required.
+        let e = table("constitutive = 'giesekus'\nalpha = 0.7\nwe = 1\nre = 1\nbeta = 0.5").validate();
+        let e = e.unwrap_err().to_string();
+        assert!(e.starts_with("model.alpha = 0.7") && e.contains("must lie in [0, 0.5]"), "{e}");
+        let e = table("constitutive = 'giesekus'\nwe = 1\nre = 1\nbeta = 0.5").validate().unwrap_err();
+        assert!(e.to_string().starts_with("model.alpha = missing"), "{e}");
+        let g = table("constitutive = 'giesekus'\nalpha = 0.2\nwe = 1\nre = 1\nbeta = 0.5");
+        assert!(g.validate().unwrap().is_empty());
+        assert_eq!(g.law(1.0, 1.0).law, Law::Giesekus { alpha: 0.2 });
         // Newtonian reads only Re; its law is all solvent.
         let n = table("constitutive = 'newtonian'\nre = 5");
         assert!(n.validate().unwrap().is_empty());
@@ -323,3 +366,6 @@ mod tests {
         assert_eq!((r.model(), r.epsilon()), (Constitutive::PttLinear, 0.01));
     }
 }
+
+#[cfg(test)]
+mod checks;

@@ -6,7 +6,6 @@
 mod text;
 
 use crate::case::Case;
-use crate::models::Constitutive;
 use crate::sph::{Real, Solver};
 use glam::{DMat2, DVec2};
 use image::{Rgba, RgbaImage};
@@ -94,16 +93,8 @@ pub fn caption(case: &Case) -> String {
         true => format!("{} · axisymmetric", case.name()),
         false => case.name().to_string(),
     };
-    match case.constitutive() {
-        Constitutive::Newtonian => format!("{name} · {model} · Re = {}", m.re),
-        _ => format!(
-            "{name} · {model} · ε = {} · We = {} · β = {} · Re = {}",
-            case.physics().epsilon,
-            m.we.unwrap_or_default(),
-            m.beta.unwrap_or_default(),
-            m.re
-        ),
-    }
+    let own: String = m.parameters().iter().map(|(symbol, v)| format!(" · {symbol} = {v}")).collect();
+    format!("{name} · {model}{own} · Re = {}", m.re)
 }
 
 /// The field particles are coloured by.

@@ -22,6 +22,8 @@ pub struct ModelChange {
     pub we: Real,
     pub re: Real,
     pub beta: Real,
+    /// Giesekus's mobility α.
+    pub alpha: Real,
     pub artificial_stress: ArtificialStressSpec,
 }
 
@@ -34,6 +36,7 @@ impl ModelChange {
             we: m.we.unwrap_or_default(),
             re: m.re,
             beta: m.beta.unwrap_or_default(),
+            alpha: m.alpha.unwrap_or_default(),
             artificial_stress: case.artificial_stress().clone(),
         }
     }
@@ -43,7 +46,7 @@ impl ModelChange {
         let a = &self.artificial_stress;
         // The keys the chosen model reads; the others keep what the case has.
         let uses = |name: &str| self.constitutive.unit().keys().iter().any(|k| k.name == name);
-        let own = [("epsilon", self.epsilon), ("we", self.we), ("beta", self.beta)];
+        let own = [("epsilon", self.epsilon), ("we", self.we), ("beta", self.beta), ("alpha", self.alpha)];
         let sets: Vec<String> = [format!("model.constitutive={}", serde_name(&self.constitutive))]
             .into_iter()
             .chain(own.iter().filter(|(k, _)| uses(k)).map(|(k, v)| format!("model.{k}={v}")))

@@ -138,15 +138,8 @@ fn fitted_view(s: &Snapshot, case: &Case) -> (DVec2, DVec2) {
 
 fn label_of(case: &Case) -> String {
     let m = &case.model();
-    format!(
-        "{} ε={} We={} β={} Re={} r₀={}",
-        m.constitutive,
-        m.epsilon.unwrap_or_default(),
-        m.we.unwrap_or_default(),
-        m.beta.unwrap_or_default(),
-        m.re,
-        case.discretisation().spacing
-    )
+    let own: String = m.parameters().iter().map(|(symbol, v)| format!(" {symbol}={v}")).collect();
+    format!("{}{own} Re={} r₀={}", m.constitutive, m.re, case.discretisation().spacing)
 }
 
 impl Explorer {

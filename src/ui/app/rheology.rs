@@ -31,6 +31,9 @@ impl Explorer {
         ui.add_enabled(uses("epsilon"), egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"))
             .on_hover_text("PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)")
             .on_disabled_hover_text(format!("ε: {unused}"));
+        ui.add_enabled(uses("alpha"), egui::Slider::new(&mut m.alpha, 0.0..=0.5).text("α"))
+            .on_hover_text("Giesekus mobility α in τ + λ₁τ∇ + (αλ₁/η_p) τ·τ = η_p γ̇ (0: Oldroyd-B)")
+            .on_disabled_hover_text(format!("α: {unused}"));
         ui.add_enabled(uses("we"), egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"))
             .on_hover_text(format!("Weissenberg number We = λ₁U/L, with {scales}"))
             .on_disabled_hover_text(format!("We: {unused}"));
