@@ -20,6 +20,7 @@ pub mod models;
 pub mod output;
 pub mod plot;
 pub mod render;
+pub mod rheometer;
 pub mod run;
 pub mod scenario;
 pub mod soak;

@@ -152,6 +152,21 @@ enum Action {
         #[arg(long, value_name = "KIND", value_parser = ["slurm"], requires = "plan")]
         emit: Option<String>,
     },
+    /// The material functions of a case's fluid: steady shear viscosity and N₁ against shear rate,
+    /// and the start-up extensional viscosity at four rates (CSV and PNG), from the solver's own
+    /// rate functions.
+    Rheology {
+        /// Case file or built-in case name.
+        case: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Every model beside the case's, with the same η_s, η_p and λ.
+        #[arg(long)]
+        compare: bool,
+        /// Output folder (default out/rheology_<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Run the seed channel for many steps and report drift in mass, density and symmetry.
     Soak {
         #[arg(long, default_value_t = 1_000_000)]
@@ -300,6 +315,53 @@ fn sweep_main(a: SweepArgs) -> ExitCode {
     }
 }
 
+fn rheology_main(spec: &str, sets: &[String], compare: bool, out: Option<&std::path::Path>) -> ExitCode {
+    use ptt_sph::rheometer;
+    let case = match Case::open(spec, sets) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_INVALID);
+        }
+    };
+    warn(&case);
+    let r = case.rheology();
+    if compare && !r.has_polymer() {
+        eprintln!(
+            "error: --compare: the case's fluid is Newtonian, so it has no relaxation time to give the other models; set model.constitutive (and model.we, model.beta) to a viscoelastic model"
+        );
+        return ExitCode::from(EXIT_INVALID);
+    }
+    let fluids: Vec<(String, ptt_sph::models::Rheology)> = match compare {
+        true => rheometer::compared(&case),
+        false => {
+            let own: String = case.model().parameters().iter().map(|(s, v)| format!(" {s} = {v}")).collect();
+            vec![(format!("{}{own}", case.constitutive()), r)]
+        }
+    };
+    // The rates in units of the relaxation time; a Newtonian case's own time unit L/U.
+    let p = case.physics();
+    let lambda = if r.has_polymer() { r.lambda } else { p.length_scale / p.velocity_scale };
+    let functions: Vec<rheometer::MaterialFunctions> =
+        fluids.into_iter().map(|(label, r)| rheometer::material_functions(label, &r, lambda)).collect();
+    let dir = out
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("rheology_{}", case.name())));
+    match rheometer::write(&dir, &functions) {
+        Ok(()) => {
+            say!(
+                "{}: shear.csv, extension.csv, shear_viscosity.png, first_normal_difference.png, extensional_viscosity_wi*.png",
+                dir.display()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(EXIT_OUTPUT)
+        }
+    }
+}
+
 fn soak_main(steps: u64, every: u64, sets: &[String]) -> ExitCode {
     let result = ptt_sph::soak::soak(sets, steps, every, |r| {
         say!(
@@ -379,6 +441,9 @@ fn batch_main(cli: &Cli) -> ExitCode {
         Some(Action::Bench { only, repeats }) => return bench_main(only.as_deref(), *repeats),
         Some(Action::Soak { steps, every, set }) => return soak_main(*steps, *every, set),
         Some(Action::Figures { out, quick, only }) => return figures_main(out, *quick, only.as_deref()),
+        Some(Action::Rheology { case, set, compare, out }) => {
+            return rheology_main(case, set, *compare, out.as_deref());
+        }
         Some(Action::Cases) => {
             for c in ptt_sph::builtin::CASES {
                 say!("{:<22} {}", c.name, c.summary());

@@ -592,3 +592,75 @@ fn a_running_row_is_not_run_twice() {
     assert_eq!(second.status.code(), Some(2), "{}", stderr(&second));
     assert!(stderr(&second).contains("is running in another process"), "{}", stderr(&second));
 }
+
+/// `ptt-sph rheology --compare` against the closed forms: Oldroyd-B's constant viscosity and
+/// N₁ = 2η_pλγ̇², linear PTT's η = η_s + η_p/f and N₁ = 2η_pλγ̇²/f² with f³ − f² − 2εWi² = 0, and
+/// Oldroyd-B's start-up of extension; each to 1e-6 relative. The drop's fluid: η_s = 0.4,
+/// η_p = 3.6 Pa·s, λ = 0.02 s, ε = 0.01.
+#[test]
+fn the_rheometer_matches_the_closed_forms() {
+    let out = scratch("rheology");
+    let o = bin().args(["rheology", "drop_ptt", "--compare", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (eta_s, eta_p, lambda, eps) = (0.4, 3.6, 0.02, 0.01);
+    let rows = |file: &str| -> Vec<(String, Vec<f64>)> {
+        let text = std::fs::read_to_string(out.join(file)).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                let (model, rest) = l.split_once(',').unwrap();
+                (model.to_string(), rest.split(',').map(|v| v.parse().unwrap()).collect())
+            })
+            .collect()
+    };
+    let close = |what: &str, got: f64, want: f64| {
+        assert!((got / want - 1.0).abs() < 1e-6, "{what}: {got} against {want}");
+    };
+    let shear = rows("shear.csv");
+    assert_eq!(shear.len(), 5 * 25, "five models, 25 shear rates");
+    for (model, v) in &shear {
+        let (g, eta, n1) = (v[0], v[1], v[2]);
+        match model.as_str() {
+            "Oldroyd-B" => {
+                close("Oldroyd-B η", eta, eta_s + eta_p);
+                close("Oldroyd-B N₁", n1, 2.0 * eta_p * lambda * g * g);
+            }
+            "linear PTT ε = 0.01" => {
+                let wi: f64 = lambda * g;
+                let mut f: f64 = 1.0 + 2.0 * eps * wi * wi; // Newton from above the root
+                for _ in 0..60 {
+                    f -= (f.powi(3) - f * f - 2.0 * eps * wi * wi) / (3.0 * f * f - 2.0 * f);
+                }
+                close(&format!("PTT η at Wi = {wi}"), eta, eta_s + eta_p / f);
+                close(&format!("PTT N₁ at Wi = {wi}"), n1, 2.0 * eta_p * lambda * g * g / (f * f));
+            }
+            _ => {}
+        }
+    }
+    // Oldroyd-B, start-up of extension at Wi = λε̇ < ½: τ_zz − τ_rr = η_pε̇ [2(1 − e^{−(1−2Wi)s})/(1−2Wi)
+    // + (1 − e^{−(1+Wi)s})/(1+Wi)], s = t/λ; η_E⁺ = 3η_s + (τ_zz − τ_rr)/ε̇.
+    let ext = rows("extension.csv");
+    let mut checked = 0;
+    for (model, v) in &ext {
+        let (wi, t, eta_e) = (v[0], v[1], v[2]);
+        if model == "Oldroyd-B" && wi < 0.5 && t > 0.0 {
+            let s = t / lambda;
+            let d = 2.0 * (1.0 - (-(1.0 - 2.0 * wi) * s).exp()) / (1.0 - 2.0 * wi)
+                + (1.0 - (-(1.0 + wi) * s).exp()) / (1.0 + wi);
+            close(&format!("Oldroyd-B η_E⁺ at Wi = {wi}, t = {t}"), eta_e, 3.0 * eta_s + eta_p * d);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 200, "two rates below ½, 100 times each");
+    for png in ["shear_viscosity.png", "first_normal_difference.png", "extensional_viscosity_wi1.png"] {
+        assert!(out.join(png).exists(), "{png}");
+    }
+    // A Newtonian case has no relaxation time to compare models at.
+    let o = bin()
+        .args(["rheology", "drop_newtonian", "--compare", "--out"])
+        .arg(scratch("rheology_n"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--compare"), "{}", stderr(&o));
+}

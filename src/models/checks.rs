@@ -36,21 +36,9 @@ fn table() -> Vec<(&'static str, Law, [Real; 6])> {
     ]
 }
 
-/// RK4 of the plane block and the extra component under fixed k and k_θθ from rest to `t_end`.
+/// The rheometer's integrator ([`crate::rheometer::integrate`]) from rest to `t_end`, dt = 1e-3.
 fn integrate(r: &Rheology, k: DMat2, k_hoop: Real, t_end: Real) -> (DMat2, Real) {
-    let n = (t_end / 1e-3).round() as usize;
-    let dt = t_end / n as Real;
-    let rate = |tau: DMat2, hoop: Real| r.axisymmetric_stress_rate(k, k_hoop, tau, hoop);
-    let (mut tau, mut hoop) = (DMat2::ZERO, 0.0);
-    for _ in 0..n {
-        let (a, ah) = rate(tau, hoop);
-        let (b, bh) = rate(tau + a * (dt / 2.0), hoop + ah * (dt / 2.0));
-        let (c, ch) = rate(tau + b * (dt / 2.0), hoop + bh * (dt / 2.0));
-        let (d, dh) = rate(tau + c * dt, hoop + ch * dt);
-        tau += (a + b * 2.0 + c * 2.0 + d) * (dt / 6.0);
-        hoop += (ah + 2.0 * bh + 2.0 * ch + dh) * (dt / 6.0);
-    }
-    (tau, hoop)
+    crate::rheometer::integrate(r, k, k_hoop, t_end, 1e-3, |_, _, _| {})
 }
 
 fn close(name: &str, what: &str, got: Real, want: Real) {
