@@ -332,13 +332,7 @@ fn rheology_main(spec: &str, sets: &[String], compare: bool, out: Option<&std::p
         );
         return ExitCode::from(EXIT_INVALID);
     }
-    let fluids: Vec<(String, ptt_sph::models::Rheology)> = match compare {
-        true => rheometer::compared(&case),
-        false => {
-            let own: String = case.model().parameters().iter().map(|(s, v)| format!(" {s} = {v}")).collect();
-            vec![(format!("{}{own}", case.constitutive()), r)]
-        }
-    };
+    let fluids = rheometer::fluids(&case, compare);
     // The rates in units of the relaxation time; a Newtonian case's own time unit L/U.
     let p = case.physics();
     let lambda = if r.has_polymer() { r.lambda } else { p.length_scale / p.velocity_scale };

@@ -100,30 +100,33 @@ pub fn material_functions(label: String, r: &Rheology, lambda: Real) -> Material
     MaterialFunctions { label, shear, extension }
 }
 
-/// The fluids `--compare` shows: every model with the case's η_s, η_p and λ, each with its own
-/// parameter from the case where the case gives it, else the value of the check table (ε = 0.25,
-/// α = 0.2).
-pub fn compared(case: &crate::case::Case) -> Vec<(String, Rheology)> {
+/// The fluids to measure: the case's own, or with `compare` every model with the case's η_s, η_p
+/// and λ, each with its own parameter from the case where the case gives it, else the value of the
+/// check table (ε = 0.25, α = 0.2). Labelled by model and that parameter.
+pub fn fluids(case: &crate::case::Case, compare: bool) -> Vec<(String, Rheology)> {
     let r = case.rheology();
     let m = case.model();
+    let own = |model: Constitutive| match model {
+        Constitutive::PttLinear | Constitutive::PttExponential => Some(("ε", m.epsilon.unwrap_or(0.25))),
+        Constitutive::Giesekus => Some(("α", m.alpha.unwrap_or(0.2))),
+        _ => None,
+    };
+    let label = |model: Constitutive| match own(model) {
+        Some((symbol, v)) => format!("{model} {symbol} = {v}"),
+        None => model.to_string(),
+    };
+    if !compare {
+        return vec![(label(case.constitutive()), r)];
+    }
     Constitutive::ALL
         .iter()
         .map(|&model| {
-            let parameter = match model {
-                Constitutive::PttLinear | Constitutive::PttExponential => m.epsilon.unwrap_or(0.25),
-                Constitutive::Giesekus => m.alpha.unwrap_or(0.2),
-                _ => 0.0,
-            };
+            let parameter = own(model).map_or(0.0, |(_, v)| v);
             let (eta_s, eta_p) = match model {
                 Constitutive::Newtonian => (r.eta_s + r.eta_p, 0.0),
                 _ => (r.eta_s, r.eta_p),
             };
-            let label = match model {
-                Constitutive::PttLinear | Constitutive::PttExponential => format!("{model} ε = {parameter}"),
-                Constitutive::Giesekus => format!("{model} α = {parameter}"),
-                _ => model.to_string(),
-            };
-            (label, Rheology::of(model, eta_s, eta_p, r.lambda, parameter))
+            (label(model), Rheology::of(model, eta_s, eta_p, r.lambda, parameter))
         })
         .collect()
 }
@@ -134,16 +137,15 @@ pub fn compared(case: &crate::case::Case) -> Vec<(String, Rheology)> {
 pub fn write(dir: &std::path::Path, fluids: &[MaterialFunctions]) -> anyhow::Result<()> {
     use crate::plot::{Curve, line_chart};
     std::fs::create_dir_all(dir)?;
-    let cell = |s: &str| if s.contains(',') { format!("\"{s}\"") } else { s.to_string() };
     let mut shear = String::from("model,shear_rate,viscosity,n1\n");
     let mut ext = String::from("model,wi,t,extensional_viscosity\n");
     for f in fluids {
         for [g, eta, n1] in &f.shear {
-            shear += &format!("{},{g:.9e},{eta:.9e},{n1:.9e}\n", cell(&f.label));
+            shear += &format!("{},{g:.9e},{eta:.9e},{n1:.9e}\n", crate::output::csv_cell(&f.label));
         }
         for (wi, curve) in &f.extension {
             for (t, e) in curve {
-                ext += &format!("{},{wi},{t:.9e},{e:.9e}\n", cell(&f.label));
+                ext += &format!("{},{wi},{t:.9e},{e:.9e}\n", crate::output::csv_cell(&f.label));
             }
         }
     }

@@ -60,6 +60,15 @@ impl CsvWriter {
     }
 }
 
+/// A text cell of a CSV row: quoted where it holds a comma, a quote or a line break.
+pub fn csv_cell(text: &str) -> String {
+    if text.contains([',', '"', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
 /// Writes `contents` to `path` through a temporary file and a rename, so readers never see half a file.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> anyhow::Result<()> {
     let tmp = path.with_extension("tmp");

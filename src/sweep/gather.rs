@@ -7,7 +7,7 @@ use super::{Plan, Status, SweepError};
 use crate::Real;
 use crate::analysis::Table;
 use crate::flow::Measure;
-use crate::output::write_atomic;
+use crate::output::{csv_cell, write_atomic};
 use crate::plot::{Curve, line_chart};
 use std::path::Path;
 
@@ -30,15 +30,6 @@ struct Gathered1 {
     status: Status,
     measures: Vec<Measure>,
     probes: Option<Table>,
-}
-
-/// A CSV cell: quoted where it holds a comma, a quote or a line break.
-fn cell(text: &str) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
-    }
 }
 
 fn number(v: Real) -> String {
@@ -82,14 +73,14 @@ pub fn gather(dir: &Path) -> Result<Gathered, SweepError> {
         .join(",")
         + "\n";
     for (row, run) in plan.rows.iter().zip(&runs) {
-        let mut cells = vec![cell(&row.id), run.status.name().to_string()];
-        cells.extend(row.values.iter().map(|v| cell(v)));
+        let mut cells = vec![csv_cell(&row.id), run.status.name().to_string()];
+        cells.extend(row.values.iter().map(|v| csv_cell(v)));
         cells.extend(
             names.iter().map(|n| {
                 run.measures.iter().find(|m| m.name == *n).map_or(String::new(), |m| number(m.value))
             }),
         );
-        cells.push(cell(run.status.message()));
+        cells.push(csv_cell(run.status.message()));
         csv += &(cells.join(",") + "\n");
     }
     write_atomic(&dir.join("results.csv"), csv.as_bytes()).map_err(io)?;
@@ -132,7 +123,7 @@ fn time_series(dir: &Path, plan: &Plan, runs: &[Gathered1]) -> anyhow::Result<()
         if csv.is_empty() {
             csv = format!("{},{}\n", plan.keys.join(","), t.header.join(","));
         }
-        let values: Vec<String> = row.values.iter().map(|v| cell(v)).collect();
+        let values: Vec<String> = row.values.iter().map(|v| csv_cell(v)).collect();
         for r in &t.rows {
             let cells: Vec<String> = r.iter().map(|v| format!("{v:.9e}")).collect();
             csv += &format!("{},{}\n", values.join(","), cells.join(","));
