@@ -4,7 +4,7 @@
 //! rheologist checks a model before running a flow.
 
 use crate::Real;
-use crate::models::{Constitutive, Rheology};
+use crate::models::{Constitutive, ModelFile, Rheology};
 use glam::{DMat2, DVec2};
 
 /// RK4 of the polymer stress (plane block and the one component outside the plane) under a fixed
@@ -20,7 +20,7 @@ pub fn integrate(
 ) -> (DMat2, Real) {
     let n = (t_end / dt).ceil().max(1.0) as usize;
     let dt = t_end / n as Real;
-    let rate = |tau: DMat2, hoop: Real| r.axisymmetric_stress_rate(k, k_hoop, tau, hoop);
+    let rate = |tau: DMat2, hoop: Real| r.stress_rate(k, k_hoop, tau, hoop);
     let (mut tau, mut hoop) = (DMat2::ZERO, 0.0);
     for step in 1..=n {
         let (a, ah) = rate(tau, hoop);
@@ -83,7 +83,8 @@ pub fn material_functions(label: String, r: &Rheology, lambda: Real) -> Material
         .map(|k| {
             let g = 10f64.powf(-2.0 + k as Real / 6.0) / lambda;
             let (xy, n1) = steady_shear(r, g);
-            [g, r.eta_s + xy / g, n1]
+            let k = DMat2::from_cols(DVec2::ZERO, DVec2::new(g, 0.0));
+            [g, r.solvent_viscosity(k, 0.0) + xy / g, n1]
         })
         .collect();
     let extension = EXTENSION_WI
@@ -94,39 +95,52 @@ pub fn material_functions(label: String, r: &Rheology, lambda: Real) -> Material
                 true => extension(r, rate, 5.0 * lambda, 100),
                 false => vec![(0.0, 0.0), (5.0 * lambda, 0.0)],
             };
-            (wi, curve.into_iter().map(|(t, d)| (t, 3.0 * r.eta_s + d / rate)).collect())
+            // The solvent's part 3η(γ̇) at the extension's γ̇ = √3 ε̇.
+            let eta = r.solvent_viscosity(DMat2::from_diagonal(DVec2::new(-0.5 * rate, rate)), -0.5 * rate);
+            (wi, curve.into_iter().map(|(t, d)| (t, 3.0 * eta + d / rate)).collect())
         })
         .collect();
     MaterialFunctions { label, shear, extension }
 }
 
-/// The fluids to measure: the case's own, or with `compare` every model with the case's η_s, η_p
-/// and λ, each with its own parameter from the case where the case gives it, else the value of the
-/// check table (ε = 0.25, α = 0.2). Labelled by model and that parameter.
+/// The fluids to measure: the case's own, or with `compare` every model with the case's η, β
+/// and λ (We), each with its own parameters from the case where the case gives them, else the
+/// values of the check table (ε = 0.25, α = 0.2, L² = 100; Carreau–Yasuda n = 0.5 with λ_c = λ).
+/// Labelled by model and those parameters.
 pub fn fluids(case: &crate::case::Case, compare: bool) -> Vec<(String, Rheology)> {
     let r = case.rheology();
     let m = case.model();
-    let own = |model: Constitutive| match model {
-        Constitutive::PttLinear | Constitutive::PttExponential => Some(("ε", m.epsilon.unwrap_or(0.25))),
-        Constitutive::Giesekus => Some(("α", m.alpha.unwrap_or(0.2))),
-        _ => None,
-    };
-    let label = |model: Constitutive| match own(model) {
-        Some((symbol, v)) => format!("{model} {symbol} = {v}"),
-        None => model.to_string(),
+    let label = |m: &ModelFile| {
+        let own: Vec<String> = m
+            .parameters()
+            .into_iter()
+            .filter(|(symbol, _)| !["We", "β"].contains(symbol))
+            .map(|(symbol, v)| format!("{symbol} = {v}"))
+            .collect();
+        format!("{} {}", m.constitutive, own.join(", ")).trim_end().to_string()
     };
     if !compare {
-        return vec![(label(case.constitutive()), r)];
+        return vec![(label(m), r)];
     }
+    let (eta, we) = (r.eta_s + r.eta_p, m.we.unwrap_or(1.0));
+    let time_unit = r.lambda / we;
     Constitutive::ALL
         .iter()
         .map(|&model| {
-            let parameter = own(model).map_or(0.0, |(_, v)| v);
-            let (eta_s, eta_p) = match model {
-                Constitutive::Newtonian => (r.eta_s + r.eta_p, 0.0),
-                _ => (r.eta_s, r.eta_p),
-            };
-            (label(model), Rheology::of(model, eta_s, eta_p, r.lambda, parameter))
+            let mut fluid = m.clone();
+            fluid.constitutive = model;
+            for (key, v) in [
+                ("epsilon", 0.25),
+                ("alpha", 0.2),
+                ("extensibility", 100.0),
+                ("power_index", 0.5),
+                ("carreau_we", we),
+            ] {
+                if fluid.get(key).is_none() {
+                    fluid.set(key, Some(v));
+                }
+            }
+            (label(&fluid), fluid.law(eta, time_unit))
         })
         .collect()
 }

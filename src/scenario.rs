@@ -28,11 +28,11 @@ fn setup(case: &Case) -> (Params, FluidState) {
         WallStress::Constitutive => params.n_wall(),
         WallStress::Shepard => 0,
     };
-    let (tau_hoop, ring_mass) = match (axisymmetry, areas) {
+    let ring_mass = match (axisymmetry, areas) {
         (Some(axis), Some(areas)) => {
-            (vec![0.0; n], x.iter().zip(&areas).map(|(&x, &a)| axis.ring_mass(x, rho0, a)).collect())
+            x.iter().zip(&areas).map(|(&x, &a)| axis.ring_mass(x, rho0, a)).collect()
         }
-        _ => (Vec::new(), Vec::new()),
+        _ => Vec::new(),
     };
     let state = FluidState {
         x,
@@ -40,7 +40,8 @@ fn setup(case: &Case) -> (Params, FluidState) {
         rho: vec![rho0; n],
         tau: vec![DMat2::ZERO; n],
         wall_tau: vec![DMat2::ZERO; n_wall],
-        tau_hoop,
+        tau_extra: vec![0.0; n],
+        wall_tau_extra: vec![0.0; n_wall],
         ring_mass,
     };
     (params, state)

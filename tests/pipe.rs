@@ -122,7 +122,7 @@ fn axis_conditions_hold_on_the_innermost_ring() {
         let exact = -p.eta_p / p.eta * 0.5 * s.x[i].y;
         let tau_rz = s.tau[i].y_axis.x;
         assert!((tau_rz / exact - 1.0).abs() < 0.05, "τ_rz = {tau_rz} vs {exact}");
-        let (rr, tt) = (s.tau[i].y_axis.y, s.tau_hoop[i]);
+        let (rr, tt) = (s.tau[i].y_axis.y, s.tau_extra[i]);
         assert!((rr - tt).abs() < 1e-3 * wall, "τ_rr = {rr}, τ_θθ = {tt}");
     }
     let on_axis = c.flow().probes(&solver, None).get("tau_xy_p2").expect("probe");
@@ -160,5 +160,5 @@ fn mass_and_thread_independence() {
     let (one, two) = (run(1), run(2));
     assert_eq!(one.state, two.state, "1 and 2 threads differ");
     assert_eq!(one.total_mass(), ptt_sph::scenario::build(&c).total_mass());
-    assert!(one.state.tau_hoop.iter().all(|t| t.is_finite()));
+    assert!(one.state.tau_extra.iter().all(|t| t.is_finite()));
 }

@@ -2,8 +2,9 @@
 //!
 //! Channel 0 < y < L, no slip, fluid at rest and stress-free, body force F along x from t = 0.
 
-use crate::models::{Constitutive, Rheology};
+use crate::models::{Constitutive, ModelFile, Rheology};
 use crate::sph::Real;
+use glam::DMat2;
 use std::f64::consts::PI;
 
 /// A start-up flow along x in physical units: a channel 0 < y < L, or a pipe of radius R.
@@ -138,12 +139,14 @@ impl LineFlow {
     }
 }
 
-/// 1-D method-of-lines reference for transient PTT start-up (docs/validation.md):
-/// ρu_t = ρF + η_s u_yy + ∂_y τ_xy, λ₁τ_xy,t + fτ_xy = η_p u_y, λ₁τ_xx,t + fτ_xx = 2λ₁u_y τ_xy,
-/// with f = f(τ_xx) and τ_yy = 0. Staggered second-order finite differences (u on nodes, τ on
-/// cell centres) and classical RK4 in time. In a pipe ([`LineReference::pipe`]; y = r from the
-/// axis, `span` = R) the momentum equation is ρu_t = ρF + (1/r)∂_r(r(η_s u_r + τ_rz)) in finite
-/// volumes, with the axis node's volume the disc r < Δr/2, and τ_rr = τ_θθ = 0.
+/// 1-D method-of-lines reference for the start-up of any model (docs/validation.md): u(y) on nodes
+/// and the whole polymer stress on cell centres, the plane block τ and the component outside the
+/// plane, under the shear k_xy = u_y with the solver's own rate ([`Rheology::stress_rate`]):
+/// ρu_t = ρF + ∂_y(η(u_y) u_y + τ_xy), Dτ/Dt = S11(k, τ) (for PTT and Oldroyd-B τ_yy and the third
+/// component stay 0; Giesekus and FENE-P carry them). Staggered second-order finite differences
+/// and classical RK4 in time. In a pipe ([`LineReference::pipe`]; y = r from the axis, `span` = R)
+/// the momentum equation is ρu_t = ρF + (1/r)∂_r(r(η u_r + τ_rz)) in finite volumes, with the axis
+/// node's volume the disc r < Δr/2; the third component is τ_θθ (k_θθ = v_r/r = 0).
 #[derive(Clone, Debug)]
 pub struct LineReference {
     pub flow: LineFlow,
@@ -152,8 +155,8 @@ pub struct LineReference {
     cells: usize,
     /// u at nodes y_j = jΔy, j = 0..=cells (u₀ = u_N = 0).
     u: Vec<Real>,
-    /// (τ_xy, τ_xx) at cell centres.
-    tau: Vec<(Real, Real)>,
+    /// (τ, τ_extra) at cell centres.
+    tau: Vec<(DMat2, Real)>,
     pub time: Real,
 }
 
@@ -162,7 +165,12 @@ pub struct LineReference {
 pub struct LineState {
     time: Real,
     u: Vec<Real>,
-    tau: Vec<(Real, Real)>,
+    tau: Vec<(DMat2, Real)>,
+}
+
+/// The velocity gradient of the shear u_y: k_xy = u_y (row x, column y).
+fn shear(u_y: Real) -> DMat2 {
+    DMat2::from_cols(glam::DVec2::ZERO, glam::DVec2::new(u_y, 0.0))
 }
 
 impl LineReference {
@@ -176,13 +184,19 @@ impl LineReference {
         (self.time, self.u, self.tau) = (saved.time, saved.u, saved.tau);
     }
 
+    /// The cells of a run's reference: 200 (second order: 5e-5 U at the seed channel's overshoot),
+    /// 100 for a fluid without polymer, whose whole viscosity η₀ sets the explicit step.
+    pub fn cells(rheology: &Rheology) -> usize {
+        if rheology.has_polymer() { 200 } else { 100 }
+    }
+
     pub fn new(flow: LineFlow, cells: usize) -> Self {
         Self {
             flow,
             cylindrical: false,
             cells,
             u: vec![0.0; cells + 1],
-            tau: vec![(0.0, 0.0); cells],
+            tau: vec![(DMat2::ZERO, 0.0); cells],
             time: 0.0,
         }
     }
@@ -196,7 +210,8 @@ impl LineReference {
         self.flow.span / self.cells as Real
     }
 
-    /// A stable step: a fifth of the explicit diffusion limit and of the elastic-wave crossing time.
+    /// A stable step: a fifth of the explicit diffusion limit (at the largest viscosity, η₀ of a
+    /// shear-thinning fluid) and of the elastic-wave crossing time.
     pub fn stable_dt(&self) -> Real {
         let c = &self.flow;
         let r = c.rheology;
@@ -210,37 +225,30 @@ impl LineReference {
         dt
     }
 
-    fn rates(&self, u: &[Real], tau: &[(Real, Real)]) -> (Vec<Real>, Vec<(Real, Real)>) {
+    fn rates(&self, u: &[Real], tau: &[(DMat2, Real)]) -> (Vec<Real>, Vec<(DMat2, Real)>) {
         let c = &self.flow;
         let r = c.rheology;
         let dy = self.dy();
-        let polymer = r.has_polymer();
+        let u_y = |j: usize| (u[j + 1] - u[j]) / dy;
+        // The shear stress η(u_y) u_y + τ_xy on cell j.
+        let stress = |j: usize| {
+            let g = u_y(j);
+            r.solvent_viscosity(shear(g), 0.0) * g + tau[j].0.y_axis.x
+        };
         let mut du = vec![0.0; u.len()];
         if self.cylindrical {
-            // Finite volumes: the flux r(η_s u_r + τ_rz) at the cell faces r = (j + ½)Δr.
-            let flux = |j: usize| (j as Real + 0.5) * dy * (r.eta_s * (u[j + 1] - u[j]) / dy + tau[j].0);
+            // Finite volumes: the flux r(η u_r + τ_rz) at the cell faces r = (j + ½)Δr.
+            let flux = |j: usize| (j as Real + 0.5) * dy * stress(j);
             du[0] = c.body_force + flux(0) / (c.density * 0.125 * dy * dy);
             for (j, du) in du.iter_mut().enumerate().take(self.cells).skip(1) {
                 *du = c.body_force + (flux(j) - flux(j - 1)) / (c.density * j as Real * dy * dy);
             }
         } else {
-            for j in 1..self.cells {
-                let visc = r.eta_s * (u[j + 1] - 2.0 * u[j] + u[j - 1]) / (dy * dy);
-                let div_tau = (tau[j].0 - tau[j - 1].0) / dy;
-                du[j] = c.body_force + (visc + div_tau) / c.density;
+            for (j, du) in du.iter_mut().enumerate().take(self.cells).skip(1) {
+                *du = c.body_force + (stress(j) - stress(j - 1)) / (dy * c.density);
             }
         }
-        let dtau = (0..self.cells)
-            .map(|j| {
-                if !polymer {
-                    return (0.0, 0.0);
-                }
-                let u_y = (u[j + 1] - u[j]) / dy;
-                let (xy, xx) = tau[j];
-                let f = r.f(xx);
-                ((r.eta_p * u_y - f * xy) / r.lambda, (2.0 * r.lambda * u_y * xy - f * xx) / r.lambda)
-            })
-            .collect();
+        let dtau = (0..self.cells).map(|j| r.stress_rate(shear(u_y(j)), 0.0, tau[j].0, tau[j].1)).collect();
         (du, dtau)
     }
 
@@ -254,25 +262,23 @@ impl LineReference {
         let axpy = |a: &[Real], b: &[Real], s: Real| -> Vec<Real> {
             a.iter().zip(b).map(|(x, y)| x + s * y).collect()
         };
-        let axpy2 = |a: &[(Real, Real)], b: &[(Real, Real)], s: Real| -> Vec<(Real, Real)> {
-            a.iter().zip(b).map(|(x, y)| (x.0 + s * y.0, x.1 + s * y.1)).collect()
+        let axpy_tau = |a: &[(DMat2, Real)], b: &[(DMat2, Real)], s: Real| -> Vec<(DMat2, Real)> {
+            a.iter().zip(b).map(|(x, y)| (x.0 + y.0 * s, x.1 + s * y.1)).collect()
         };
         for _ in 0..steps {
             let (u, tau) = (&self.u, &self.tau);
             let (k1u, k1t) = self.rates(u, tau);
-            let (k2u, k2t) = self.rates(&axpy(u, &k1u, dt / 2.0), &axpy2(tau, &k1t, dt / 2.0));
-            let (k3u, k3t) = self.rates(&axpy(u, &k2u, dt / 2.0), &axpy2(tau, &k2t, dt / 2.0));
-            let (k4u, k4t) = self.rates(&axpy(u, &k3u, dt), &axpy2(tau, &k3t, dt));
+            let (k2u, k2t) = self.rates(&axpy(u, &k1u, dt / 2.0), &axpy_tau(tau, &k1t, dt / 2.0));
+            let (k3u, k3t) = self.rates(&axpy(u, &k2u, dt / 2.0), &axpy_tau(tau, &k2t, dt / 2.0));
+            let (k4u, k4t) = self.rates(&axpy(u, &k3u, dt), &axpy_tau(tau, &k3t, dt));
             let u_new: Vec<Real> = (0..u.len())
                 .map(|j| u[j] + dt / 6.0 * (k1u[j] + 2.0 * k2u[j] + 2.0 * k3u[j] + k4u[j]))
                 .collect();
             let tau_new = (0..tau.len())
                 .map(|j| {
-                    let s = |f: fn(&(Real, Real)) -> Real| {
-                        f(&tau[j])
-                            + dt / 6.0 * (f(&k1t[j]) + 2.0 * f(&k2t[j]) + 2.0 * f(&k3t[j]) + f(&k4t[j]))
-                    };
-                    (s(|p| p.0), s(|p| p.1))
+                    let d = (k1t[j].0 + k2t[j].0 * 2.0 + k3t[j].0 * 2.0 + k4t[j].0) * (dt / 6.0);
+                    let de = dt / 6.0 * (k1t[j].1 + 2.0 * k2t[j].1 + 2.0 * k3t[j].1 + k4t[j].1);
+                    (tau[j].0 + d, tau[j].1 + de)
                 })
                 .collect();
             self.u = u_new;
@@ -294,23 +300,31 @@ impl LineReference {
         let s = (y / self.dy() - 0.5).clamp(0.0, (self.cells - 1) as Real);
         let j = (s.floor() as usize).min(self.cells.saturating_sub(2));
         let a = s - j as Real;
-        let (p, q) = (self.tau[j], self.tau[(j + 1).min(self.cells - 1)]);
-        (p.0 * (1.0 - a) + q.0 * a, p.1 * (1.0 - a) + q.1 * a)
+        let (p, q) = (self.tau[j].0, self.tau[(j + 1).min(self.cells - 1)].0);
+        (p.y_axis.x * (1.0 - a) + q.y_axis.x * a, p.x_axis.x * (1.0 - a) + q.x_axis.x * a)
     }
 }
 
-/// The seed channel's rheology for Re, We, β, ε with ρ = F = L = 1 (docs/validation.md).
-pub fn seed_channel(model: Constitutive, re: Real, we: Real, beta: Real, epsilon: Real) -> LineFlow {
-    let eta = (1.0 / (8.0 * re)).sqrt();
-    let u = 1.0 / (8.0 * eta);
-    let (eta_s, eta_p) =
-        if model == Constitutive::Newtonian { (eta, 0.0) } else { (beta * eta, (1.0 - beta) * eta) };
-    LineFlow {
-        span: 1.0,
-        body_force: 1.0,
-        density: 1.0,
-        rheology: Rheology::of(model, eta_s, eta_p, we / u, epsilon),
+/// The seed channel of a `[model]` table with ρ = F = L = 1 (docs/validation.md): η from
+/// Re = ρUL/η with U = ρFL²/(8η), the time unit L/U.
+pub fn seed_channel(model: &ModelFile) -> LineFlow {
+    let eta = (1.0 / (8.0 * model.re)).sqrt();
+    LineFlow { span: 1.0, body_force: 1.0, density: 1.0, rheology: model.law(eta, 8.0 * eta) }
+}
+
+/// The seed's round pipe of a `[model]` table with ρ = F = R = 1: U = ρFR²/(4η).
+pub fn seed_pipe(model: &ModelFile) -> LineFlow {
+    let eta = (1.0 / (4.0 * model.re)).sqrt();
+    LineFlow { span: 1.0, body_force: 1.0, density: 1.0, rheology: model.law(eta, 4.0 * eta) }
+}
+
+/// A `[model]` table of the seed's groups Re = We = β = 0.1 with the model's own keys.
+pub fn seed_model(constitutive: Constitutive, own: &[(&str, Real)]) -> ModelFile {
+    let mut m = ModelFile::new(constitutive, 0.1);
+    for key in ["we", "beta"].into_iter().map(|k| (k, 0.1)).chain(own.iter().copied()) {
+        m.set(key.0, Some(key.1));
     }
+    m
 }
 
 #[cfg(test)]
@@ -320,7 +334,7 @@ mod tests {
     #[test]
     fn waters_king_self_check_values() {
         // Check values (docs/validation.md): β = 0.1, E = 1, centreline u/U₀ at t*; agreement to the 5 printed digits.
-        let c = seed_channel(Constitutive::OldroydB, 0.1, 0.1, 0.1, 0.0);
+        let c = seed_channel(&seed_model(Constitutive::OldroydB, &[]));
         let eta = c.rheology.eta_s + c.rheology.eta_p;
         for (ts, want) in [(0.1, 0.79985), (0.5, 2.83708), (1.0, 1.55704), (2.0, 0.73225), (5.0, 1.02041)] {
             let got = c.oldroyd_b_u(0.5, ts / eta) / c.u0();
@@ -334,7 +348,7 @@ mod tests {
     #[test]
     fn newtonian_self_check_values() {
         // Check values (docs/validation.md): centreline u/u₀ against νt/L².
-        let c = seed_channel(Constitutive::Newtonian, 0.1, 0.1, 0.1, 0.0);
+        let c = seed_channel(&seed_model(Constitutive::Newtonian, &[]));
         let nu = c.rheology.eta_s / c.density;
         for (s, want) in [(0.05, 0.370386), (0.1, 0.615353), (0.2, 0.856637), (0.5, 0.992578)] {
             let got = c.newtonian_u(0.5, s / nu) / c.u0();
@@ -345,9 +359,9 @@ mod tests {
     #[test]
     fn steady_ptt_self_check_and_cubic() {
         // Check values (docs/validation.md): steady centreline 0.1157654 (ε = 0.25), 0.1118034 for Oldroyd-B.
-        let ptt = seed_channel(Constitutive::PttLinear, 0.1, 0.1, 0.1, 0.25);
+        let ptt = seed_channel(&seed_model(Constitutive::PttLinear, &[("epsilon", 0.25)]));
         assert!((ptt.steady_u(0.5) - 0.1157654).abs() < 1e-7, "{}", ptt.steady_u(0.5));
-        let ob = seed_channel(Constitutive::OldroydB, 0.1, 0.1, 0.1, 0.0);
+        let ob = seed_channel(&seed_model(Constitutive::OldroydB, &[]));
         assert!((ob.steady_u(0.5) - 0.1118034).abs() < 1e-7);
         let r = ptt.rheology;
         let a = 2.0 * r.epsilon() * r.lambda.powi(2) * r.eta_s / r.eta_p.powi(3);
@@ -361,7 +375,7 @@ mod tests {
     #[test]
     fn line_reference_matches_waters_king_and_the_cubic() {
         // 200 cells: second-order error ≈ 1e-5 U₀; tolerance 2e-4 U₀ at the centreline and at y = L/4.
-        let c = seed_channel(Constitutive::OldroydB, 0.1, 0.1, 0.1, 0.0);
+        let c = seed_channel(&seed_model(Constitutive::OldroydB, &[]));
         let mut line = LineReference::new(c, 200);
         for t in [0.2, 0.4725, 1.0, 2.0, 4.0] {
             line.advance_to(t);
@@ -373,12 +387,8 @@ mod tests {
         // The pipe's version against the exact Bessel-mode sum (Oldroyd-B) and the steady PTT
         // centreline 0.1595312 at t = 12 (the reference file's values), with 100 cells: 5e-4 U on the
         // axis (measured 1.2e-4 U at the overshoot, 1.3e-7 relative at t = 20).
-        let pipe_of = |model, epsilon| {
-            let eta = (1.0 / (4.0 * 0.1_f64)).sqrt();
-            let rheology = Rheology::of(model, 0.1 * eta, 0.9 * eta, 0.1 * 4.0 * eta, epsilon);
-            LineFlow { span: 1.0, body_force: 1.0, density: 1.0, rheology }
-        };
-        let ob = pipe_of(Constitutive::OldroydB, 0.0);
+        let pipe_of = |model, epsilon| seed_pipe(&seed_model(model, &[("epsilon", epsilon)]));
+        let ob = seed_pipe(&seed_model(Constitutive::OldroydB, &[]));
         let exact = crate::analysis::pipe::Pipe::new(1.0, 1.0, 1.0, ob.rheology);
         let mut line = LineReference::pipe(ob, 100);
         for t in [0.25, 0.5025, 1.0, 2.0] {
@@ -390,7 +400,7 @@ mod tests {
         line.advance_to(12.0);
         assert!((line.u(0.0) / 0.1595312 - 1.0).abs() < 5e-4, "pipe PTT steady {}", line.u(0.0));
         // Linear PTT relaxes to the cubic's steady state: 1e-4 U₀ on u, 1e-3 relative on τ_xy.
-        let p = seed_channel(Constitutive::PttLinear, 0.1, 0.1, 0.1, 0.25);
+        let p = seed_channel(&seed_model(Constitutive::PttLinear, &[("epsilon", 0.25)]));
         let mut line = LineReference::new(p, 200);
         line.advance_to(20.0);
         assert!((line.u(0.5) - p.steady_u(0.5)).abs() < 1e-4 * p.u0());
@@ -398,6 +408,80 @@ mod tests {
             let (xy, xx) = line.tau(y);
             assert!((xy / p.steady_tau_xy(y) - 1.0).abs() < 1e-3, "τ_xy at {y}");
             assert!((xx / p.steady_tau_xx(y) - 1.0).abs() < 3e-3, "τ_xx at {y}");
+        }
+    }
+
+    /// The models of models.md with their own keys (α = 0.2, L² = 100; Carreau–Yasuda n = 0.5,
+    /// a = 2, λ_c = 1 s, which in the channel's time unit L/U = 8η is λ_c U/L = 1/(8η)).
+    fn models_md(constitutive: Constitutive, channel: bool) -> ModelFile {
+        let time_unit =
+            if channel { 8.0 } else { 4.0 } * (1.0 / ((if channel { 8.0 } else { 4.0 }) * 0.1f64)).sqrt();
+        seed_model(
+            constitutive,
+            &[
+                ("alpha", 0.2),
+                ("extensibility", 100.0),
+                ("epsilon", 0.25),
+                ("power_index", 0.5),
+                ("carreau_we", 1.0 / time_unit),
+            ],
+        )
+    }
+
+    #[test]
+    fn line_reference_start_up_of_every_model_matches_the_check_values() {
+        // models.md: the channel's centreline u at t = 0.25, 0.5, 1, 2, 5, 10, to 1e-4 U (U = 0.1118034),
+        // with the cells of a run's reference ([`LineReference::cells`]).
+        let table = [
+            (Constitutive::Giesekus, [0.2364877, 0.3171333, 0.1309777, 0.1172810, 0.1154455, 0.1160854]),
+            (Constitutive::FeneP, [0.2361151, 0.3131688, 0.1214188, 0.1179745, 0.1109646, 0.1119586]),
+            (Constitutive::CarreauYasuda, [0.1059538, 0.1139671, 0.1146391, 0.1146432, 0.1146432, 0.1146432]),
+        ];
+        for (model, values) in table {
+            let flow = seed_channel(&models_md(model, true));
+            let mut line = LineReference::new(flow, LineReference::cells(&flow.rheology));
+            for (t, want) in [0.25, 0.5, 1.0, 2.0, 5.0, 10.0].into_iter().zip(values) {
+                line.advance_to(t);
+                let err = (line.u(0.5) - want).abs() / flow.u0();
+                assert!(err < 1e-4, "{model}, t = {t}: {} against {want}, error {err:.2e} U", line.u(0.5));
+            }
+        }
+    }
+
+    #[test]
+    fn line_reference_steady_state_of_every_model_matches_the_check_values() {
+        // models.md: steady centreline (channel) and axis (pipe) speeds, to 1e-4 relative, with 100
+        // cells (50 for the pipe's Carreau–Yasuda fluid, whose whole viscosity sets the explicit
+        // step), at t = 20 for the elastic fluids and t = 5 for the inelastic one.
+        let end = |m: Constitutive| if m == Constitutive::CarreauYasuda { 5.0 } else { 20.0 };
+        let channel = [
+            (Constitutive::Giesekus, 0.1160817),
+            (Constitutive::FeneP, 0.1119548),
+            (Constitutive::FeneCr, 0.1118034),
+            (Constitutive::PttExponential, 0.1158698),
+            (Constitutive::CarreauYasuda, 0.1146432),
+        ];
+        for (model, want) in channel {
+            let mut line = LineReference::new(seed_channel(&models_md(model, true)), 100);
+            line.advance_to(end(model));
+            assert!(
+                (line.u(0.5) / want - 1.0).abs() < 1e-4,
+                "channel {model}: {} against {want}",
+                line.u(0.5)
+            );
+        }
+        let pipe = [
+            (Constitutive::Giesekus, 0.1596020),
+            (Constitutive::FeneP, 0.1581674),
+            (Constitutive::FeneCr, 0.1581139),
+            (Constitutive::PttExponential, 0.1595407),
+            (Constitutive::CarreauYasuda, 0.1601065),
+        ];
+        for (model, want) in pipe {
+            let cells = if model == Constitutive::CarreauYasuda { 50 } else { 100 };
+            let mut line = LineReference::pipe(seed_pipe(&models_md(model, false)), cells);
+            line.advance_to(end(model));
+            assert!((line.u(0.0) / want - 1.0).abs() < 1e-4, "pipe {model}: {} against {want}", line.u(0.0));
         }
     }
 }

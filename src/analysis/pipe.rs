@@ -161,11 +161,8 @@ mod tests {
 
     /// The reference file's pipe: R = F = ρ = 1, Re = We = β = 0.1.
     fn reference_pipe(model: Constitutive, epsilon: Real) -> Pipe {
-        let eta = (1.0 / (4.0 * 0.1_f64)).sqrt();
-        let u = 1.0 / (4.0 * eta);
-        let (eta_s, eta_p) =
-            if model == Constitutive::Newtonian { (eta, 0.0) } else { (0.1 * eta, 0.9 * eta) };
-        Pipe::new(1.0, 1.0, 1.0, Rheology::of(model, eta_s, eta_p, 0.1 / u, epsilon))
+        use crate::analysis::analytical::{seed_model, seed_pipe};
+        Pipe::new(1.0, 1.0, 1.0, seed_pipe(&seed_model(model, &[("epsilon", epsilon)])).rheology)
     }
 
     #[test]

@@ -22,6 +22,8 @@ pub struct Physics {
     pub eta_p: Real,
     /// Relaxation time λ₁ [s].
     pub lambda: Real,
+    /// The polymer's relaxation time at rest, λ₁/f(A = I) [s] (λ₁ but for FENE-P).
+    pub relaxation_time: Real,
     pub epsilon: Real,
     /// Sound speed c [m/s].
     pub sound_speed: Real,
@@ -44,7 +46,7 @@ pub struct TimeStepLimits {
     pub viscous: Real,
     /// 0.25 √(h/|F|).
     pub body_force: Real,
-    /// 0.1 λ₁.
+    /// 0.1 λ₁/f(A = I): 0.1 λ₁ but for FENE-P.
     pub relaxation: Real,
     /// 0.25 h/√(η_p/(ρλ₁)), the elastic shear-wave crossing time.
     pub elastic: Real,
@@ -79,6 +81,7 @@ impl Physics {
             eta_s,
             eta_p,
             lambda,
+            relaxation_time: rheology.relaxation_time(),
             epsilon,
             sound_speed: c,
             background_pressure: p_b,
@@ -97,7 +100,7 @@ impl Physics {
             acoustic: 0.25 * h / p.sound_speed,
             viscous: if p.eta_s > 0.0 { 0.125 * h * h * rho / p.eta_s } else { Real::INFINITY },
             body_force: if f > 0.0 { 0.25 * (h / f).sqrt() } else { Real::INFINITY },
-            relaxation: if polymer { 0.1 * p.lambda } else { Real::INFINITY },
+            relaxation: if polymer { 0.1 * p.relaxation_time } else { Real::INFINITY },
             elastic: if polymer { 0.25 * h / (p.eta_p / (rho * p.lambda)).sqrt() } else { Real::INFINITY },
         }
     }

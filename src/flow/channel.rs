@@ -88,17 +88,13 @@ impl Flow for Channel {
     }
 
     /// Morris et al.'s series (Newtonian), Waters & King (Oldroyd-B), and the 1-D method of lines
-    /// where no analytical transient exists (PTT). None yet for Giesekus: the method of lines takes
-    /// τ_yy = 0, which Giesekus's shear does not.
+    /// for every other model (no analytical transient exists).
     fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
         let channel = LineFlow { span: self.height, body_force: self.body_force, density, rheology };
         Some(match rheology.model() {
             Constitutive::Newtonian => Reference::Newtonian(channel),
             Constitutive::OldroydB => Reference::OldroydB(channel),
-            Constitutive::PttLinear | Constitutive::PttExponential => {
-                Reference::Line(Box::new(LineReference::new(channel, 200)))
-            }
-            Constitutive::Giesekus => return None,
+            _ => Reference::Line(Box::new(LineReference::new(channel, LineReference::cells(&rheology)))),
         })
     }
 

@@ -95,18 +95,16 @@ impl Flow for Pipe {
     }
 
     /// The Bessel-mode sum of Waters & King's pipe case (Oldroyd-B, Newtonian); no exact transient
-    /// exists for PTT in a pipe: the cylindrical method of lines. None yet for Giesekus (its shear
-    /// has τ_rr ≠ 0, which the method of lines leaves out).
+    /// exists for the other models in a pipe: the cylindrical method of lines.
     fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
         Some(match rheology.model() {
             Constitutive::Newtonian | Constitutive::OldroydB => {
                 Reference::Pipe(Box::new(Exact::new(self.radius, self.body_force, density, rheology)))
             }
-            Constitutive::PttLinear | Constitutive::PttExponential => {
+            _ => {
                 let pipe = LineFlow { span: self.radius, body_force: self.body_force, density, rheology };
-                Reference::Line(Box::new(LineReference::pipe(pipe, 200)))
+                Reference::Line(Box::new(LineReference::pipe(pipe, LineReference::cells(&rheology))))
             }
-            Constitutive::Giesekus => return None,
         })
     }
 

@@ -4,7 +4,7 @@
 //! solvent, each to 1e-6 of the table. The extension is the axisymmetric rate with the axis along z:
 //! k_zz = ε̇, k_rr = k_θθ = −ε̇/2.
 
-use super::{Law, Rheology, ptt};
+use super::{Law, Rheology, fene, ptt};
 use crate::Real;
 use glam::{DMat2, DVec2};
 
@@ -16,6 +16,7 @@ fn polymer(law: Law) -> Rheology {
 /// extension: t = 1, t = 3).
 fn table() -> Vec<(&'static str, Law, [Real; 6])> {
     let ptt = |kind, epsilon| Law::Ptt(ptt::PttLaw { kind, epsilon });
+    let fene = |kind| Law::Fene(fene::FeneLaw { kind, l2: 100.0 });
     vec![
         ("Oldroyd-B", Law::OldroydB, [1.0, 2.0, 10.0, 200.0, 3.868896, 38.669834]),
         (
@@ -33,6 +34,12 @@ fn table() -> Vec<(&'static str, Law, [Real; 6])> {
             Law::Giesekus { alpha: 0.2 },
             [0.7392871, 1.2306939, 1.5584667, 10.6811904, 3.269327, 6.792939],
         ),
+        (
+            "FENE-P L² = 100",
+            fene(fene::Kind::P),
+            [0.9821707, 1.8714390, 5.9786163, 69.3430748, 3.988252, 37.638849],
+        ),
+        ("FENE-CR L² = 100", fene(fene::Kind::Cr), [1.0, 1.9603805, 10.0, 98.9864401, 3.944985, 40.224347]),
     ]
 }
 
@@ -52,8 +59,10 @@ fn steady_simple_shear_matches_the_table() {
         for (wi, xy, n1) in [(1.0, row[0], row[1]), (10.0, row[2], row[3])] {
             // u = Wi·y: k_xy = ∂u/∂y (row x, column y); planar, so no hoop rate. Steady by t = 40λ.
             let k = DMat2::from_cols(DVec2::ZERO, DVec2::new(wi, 0.0));
-            let (tau, hoop) = integrate(&r, k, 0.0, 40.0);
-            assert_eq!(hoop, 0.0, "{name}: the out-of-plane stress stays at rest");
+            let (tau, zz) = integrate(&r, k, 0.0, 40.0);
+            if !matches!(law, Law::Fene(fene::FeneLaw { kind: fene::Kind::P, .. })) {
+                assert_eq!(zz, 0.0, "{name}: the out-of-plane stress stays at rest");
+            }
             close(name, &format!("τ_xy at Wi = {wi}"), tau.y_axis.x, xy);
             close(name, &format!("N₁ at Wi = {wi}"), tau.x_axis.x - tau.y_axis.y, n1);
         }

@@ -3,7 +3,7 @@
 //! It thins in shear and bounds the extensional stress. In a planar flow τ_zz, which starts at 0,
 //! stays 0, so the plane block carries the whole stress.
 
-use super::{BETA, Key, Law, ModelFile, Rheology, Unit, WE, split};
+use super::{BETA, Key, Law, ModelFile, Rheology, Slider, Unit, WE, split};
 use crate::Real;
 use glam::DMat2;
 
@@ -14,6 +14,7 @@ pub const ALPHA: Key = Key {
     doc: "the Giesekus mobility α (0: Oldroyd-B)",
     range: (0.0, 0.5, true, true),
     default: None,
+    slider: Slider { range: (0.0, 0.5), logarithmic: false, start: 0.2 },
 };
 
 /// The Giesekus model's unit.

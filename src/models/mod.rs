@@ -8,6 +8,8 @@
 //! variant of [`Constitutive`] and of [`Law`] with their arms below (docs/method.md, "Adding a
 //! model").
 
+pub mod carreau_yasuda;
+pub mod fene;
 pub mod giesekus;
 pub mod newtonian;
 pub mod oldroyd_b;
@@ -32,16 +34,38 @@ pub enum Constitutive {
     PttExponential,
     /// Giesekus, with the mobility α.
     Giesekus,
+    /// FENE-P, with the extensibility L².
+    FeneP,
+    /// FENE-CR, with the extensibility L².
+    FeneCr,
+    /// Carreau–Yasuda: an inelastic shear-thinning viscosity.
+    CarreauYasuda,
 }
 
 impl Constitutive {
+    /// Every model's keys, each once: the models' own in the order of [`Self::ALL`], then We and β,
+    /// which several share (the explorer's sliders).
+    pub fn all_keys() -> Vec<&'static Key> {
+        let mut keys: Vec<&'static Key> = Vec::new();
+        for key in Self::ALL.iter().flat_map(|m| m.unit().keys()) {
+            if keys.iter().all(|k| k.name != key.name) {
+                keys.push(key);
+            }
+        }
+        keys.sort_by_key(|k| [WE.name, BETA.name].contains(&k.name));
+        keys
+    }
+
     /// Every model, in the order menus list them.
-    pub const ALL: [Constitutive; 5] = [
+    pub const ALL: [Constitutive; 8] = [
         Constitutive::Newtonian,
         Constitutive::OldroydB,
         Constitutive::PttLinear,
         Constitutive::PttExponential,
         Constitutive::Giesekus,
+        Constitutive::FeneP,
+        Constitutive::FeneCr,
+        Constitutive::CarreauYasuda,
     ];
 
     /// The model's unit: the registration of each model.
@@ -52,6 +76,9 @@ impl Constitutive {
             Constitutive::PttLinear => &ptt::Ptt(ptt::Kind::Linear),
             Constitutive::PttExponential => &ptt::Ptt(ptt::Kind::Exponential),
             Constitutive::Giesekus => &giesekus::Giesekus,
+            Constitutive::FeneP => &fene::Fene(fene::Kind::P),
+            Constitutive::FeneCr => &fene::Fene(fene::Kind::Cr),
+            Constitutive::CarreauYasuda => &carreau_yasuda::CarreauYasuda,
         }
     }
 }
@@ -86,6 +113,17 @@ pub struct Key {
     /// The accepted values: (low, high, low included, high included).
     pub range: (Real, Real, bool, bool),
     pub default: Option<Real>,
+    /// The explorer's slider.
+    pub slider: Slider,
+}
+
+/// The explorer's slider of a key: its range, scale and the value a model switched to starts at
+/// when the case does not give it.
+#[derive(Clone, Copy, Debug)]
+pub struct Slider {
+    pub range: (Real, Real),
+    pub logarithmic: bool,
+    pub start: Real,
 }
 
 impl Key {
@@ -115,9 +153,9 @@ impl Key {
         Err(invalid(&key, v, format!("{} must lie in {a}{lo}, {hi_text}{b}", self.doc)))
     }
 
-    /// The value the case gives or the default, for the explorer's slider (no check).
+    /// The value the case gives, else the default, else the slider's start (no check).
     pub fn shown(&self, m: &ModelFile) -> Real {
-        m.get(self.name).or(self.default).unwrap_or(self.range.0)
+        m.get(self.name).or(self.default).unwrap_or(self.slider.start)
     }
 }
 
@@ -128,6 +166,7 @@ pub const WE: Key = Key {
     doc: "the Weissenberg number We = λ₁U/L",
     range: (0.0, Real::INFINITY, false, false),
     default: None,
+    slider: Slider { range: (0.01, 10.0), logarithmic: true, start: 1.0 },
 };
 
 /// Viscosity ratio β = η_s/η.
@@ -137,11 +176,39 @@ pub const BETA: Key = Key {
     doc: "the viscosity ratio β = η_s/η (> 0: the solver needs a solvent viscosity)",
     range: (0.0, 1.0, false, true),
     default: None,
+    slider: Slider { range: (0.0, 1.0), logarithmic: false, start: 0.1 },
 };
 
 /// `[model]`: the rheology in the paper's dimensionless groups. The keys a model does not read are
 /// kept (and written back) but warned of, so that `--set model.constitutive=…` switches the model
 /// of any case.
+/// The optional keys of [`ModelFile`], listed once: its `KEYS` and its field lookup.
+macro_rules! model_keys {
+    ($($key:ident),* $(,)?) => {
+        impl ModelFile {
+            /// The keys a `[model]` table may have besides `constitutive` and `re`.
+            pub const KEYS: [&'static str; [$(stringify!($key)),*].len()] = [$(stringify!($key)),*];
+
+            /// The value of a key other than `constitutive` and `re`, if the table has it.
+            pub fn get(&self, key: &str) -> Option<Real> {
+                $(if key == stringify!($key) {
+                    return self.$key;
+                })*
+                None
+            }
+
+            fn slot(&mut self, key: &str) -> Option<&mut Option<Real>> {
+                $(if key == stringify!($key) {
+                    return Some(&mut self.$key);
+                })*
+                None
+            }
+        }
+    };
+}
+
+model_keys!(epsilon, we, beta, alpha, extensibility, power_index, yasuda, carreau_we, viscosity_ratio_inf);
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
@@ -160,23 +227,39 @@ pub struct ModelFile {
     /// Giesekus mobility α in [0, ½].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alpha: Option<Real>,
+    /// FENE extensibility L² > 3.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extensibility: Option<Real>,
+    /// Carreau–Yasuda power-law index n > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub power_index: Option<Real>,
+    /// Carreau–Yasuda exponent a > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub yasuda: Option<Real>,
+    /// Carreau time λ_c U/L ≥ 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub carreau_we: Option<Real>,
+    /// η_∞/η₀ in [0, 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub viscosity_ratio_inf: Option<Real>,
 }
 
 impl ModelFile {
-    /// The value of a key other than `constitutive` and `re`, if the table has it.
-    pub fn get(&self, key: &str) -> Option<Real> {
-        match key {
-            "epsilon" => self.epsilon,
-            "we" => self.we,
-            "beta" => self.beta,
-            "alpha" => self.alpha,
-            _ => None,
-        }
+    /// A table of this model with no keys but Re.
+    pub fn new(constitutive: Constitutive, re: Real) -> Self {
+        let mut m: ModelFile =
+            toml::from_str(&format!("constitutive = 'newtonian'\nre = {re}")).expect("a table");
+        m.constitutive = constitutive;
+        m
     }
 
+    /// Sets a key of [`Self::KEYS`] (`None` removes it); false for any other name.
+    pub fn set(&mut self, key: &str, value: Option<Real>) -> bool {
+        self.slot(key).map(|slot| *slot = value).is_some()
+    }
     /// The keys the table has besides `constitutive` and `re`.
     fn given(&self) -> impl Iterator<Item = &'static str> + '_ {
-        ["epsilon", "we", "beta", "alpha"].into_iter().filter(|k| self.get(k).is_some())
+        Self::KEYS.into_iter().filter(|k| self.get(k).is_some())
     }
 
     /// Checks Re and every key the model reads; returns the warnings of the keys it does not read.
@@ -226,23 +309,13 @@ pub enum Law {
     Ptt(ptt::PttLaw),
     /// Giesekus: Oldroyd-B's rate − (α/η_p) τ·τ.
     Giesekus { alpha: Real },
+    /// FENE-P or FENE-CR, through the conformation.
+    Fene(fene::FeneLaw),
+    /// No polymer; the solvent's viscosity is η(γ̇).
+    CarreauYasuda(carreau_yasuda::CarreauYasudaLaw),
 }
 
 impl Rheology {
-    /// A model with these physical parameters; `parameter` is the model's own (PTT's ε,
-    /// Giesekus's α; unused by the others).
-    pub fn of(model: Constitutive, eta_s: Real, eta_p: Real, lambda: Real, parameter: Real) -> Self {
-        let epsilon = parameter;
-        let law = match model {
-            Constitutive::Newtonian => Law::Newtonian,
-            Constitutive::OldroydB => Law::OldroydB,
-            Constitutive::PttLinear => Law::Ptt(ptt::PttLaw { kind: ptt::Kind::Linear, epsilon }),
-            Constitutive::PttExponential => Law::Ptt(ptt::PttLaw { kind: ptt::Kind::Exponential, epsilon }),
-            Constitutive::Giesekus => Law::Giesekus { alpha: parameter },
-        };
-        Self { eta_s, eta_p, lambda, law }
-    }
-
     /// Which model the law is.
     pub fn model(&self) -> Constitutive {
         match self.law {
@@ -250,11 +323,16 @@ impl Rheology {
             Law::OldroydB => Constitutive::OldroydB,
             Law::Ptt(p) => p.model(),
             Law::Giesekus { .. } => Constitutive::Giesekus,
+            Law::Fene(f) => match f.kind {
+                fene::Kind::P => Constitutive::FeneP,
+                fene::Kind::Cr => Constitutive::FeneCr,
+            },
+            Law::CarreauYasuda(_) => Constitutive::CarreauYasuda,
         }
     }
 
     pub fn has_polymer(&self) -> bool {
-        !matches!(self.law, Law::Newtonian) && self.eta_p > 0.0
+        !matches!(self.law, Law::Newtonian | Law::CarreauYasuda(_)) && self.eta_p > 0.0
     }
 
     /// PTT's ε; zero for every other law.
@@ -269,47 +347,59 @@ impl Rheology {
     pub fn f(&self, trace: Real) -> Real {
         match self.law {
             Law::Ptt(p) => p.f(self, trace),
-            Law::Newtonian | Law::OldroydB | Law::Giesekus { .. } => 1.0,
+            _ => 1.0,
         }
     }
 
-    /// Dτ/Dt of the plane block under the velocity gradient k (S11), with f of the plane trace.
-    pub fn stress_rate(&self, k: DMat2, tau: DMat2) -> DMat2 {
-        if !self.has_polymer() {
-            return DMat2::ZERO;
-        }
-        let rate = oldroyd_b::rate(self.eta_p, self.lambda, k, tau, self.f(tau.x_axis.x + tau.y_axis.y));
+    /// The solvent viscosity under the velocity gradient k (plane block) and k_extra (the third
+    /// diagonal component): η_s, or Carreau–Yasuda's η(γ̇).
+    #[inline]
+    pub fn solvent_viscosity(&self, k: DMat2, k_extra: Real) -> Real {
         match self.law {
-            Law::Giesekus { alpha } => rate + giesekus::mobility(alpha, self.eta_p, tau),
-            _ => rate,
+            Law::CarreauYasuda(cy) => cy.viscosity(self.eta_s, carreau_yasuda::shear_rate(k, k_extra)),
+            _ => self.eta_s,
         }
     }
 
-    /// S11 in the meridian plane of an axisymmetric flow: the plane block as [`Self::stress_rate`]
-    /// but with f of the whole trace τ_rr + τ_zz + τ_θθ, and the hoop component τ_θθ under
-    /// k_θθ = v_r/r.
-    pub fn axisymmetric_stress_rate(
-        &self,
-        k: DMat2,
-        k_hoop: Real,
-        tau: DMat2,
-        tau_hoop: Real,
-    ) -> (DMat2, Real) {
+    /// S11: Dτ/Dt of the plane block and of the one diagonal component outside the plane (τ_zz of a
+    /// planar flow, whose k_extra = 0; τ_θθ of an axisymmetric one, k_extra = k_θθ = v_r/r), with f
+    /// of the whole trace.
+    pub fn stress_rate(&self, k: DMat2, k_extra: Real, tau: DMat2, tau_extra: Real) -> (DMat2, Real) {
         if !self.has_polymer() {
             return (DMat2::ZERO, 0.0);
         }
-        let f = self.f(tau.x_axis.x + tau.y_axis.y + tau_hoop);
         let (eta_p, lambda) = (self.eta_p, self.lambda);
-        let (plane, hoop) = (
+        if let Law::Fene(fene) = self.law {
+            return fene.rate(self, k, k_extra, tau, tau_extra);
+        }
+        let f = self.f(tau.x_axis.x + tau.y_axis.y + tau_extra);
+        let (plane, extra) = (
             oldroyd_b::rate(eta_p, lambda, k, tau, f),
-            oldroyd_b::extra_rate(eta_p, lambda, k_hoop, tau_hoop, f),
+            oldroyd_b::extra_rate(eta_p, lambda, k_extra, tau_extra, f),
         );
         match self.law {
             Law::Giesekus { alpha } => (
                 plane + giesekus::mobility(alpha, eta_p, tau),
-                hoop + giesekus::extra_mobility(alpha, eta_p, tau_hoop),
+                extra + giesekus::extra_mobility(alpha, eta_p, tau_extra),
             ),
-            _ => (plane, hoop),
+            _ => (plane, extra),
+        }
+    }
+
+    /// The polymer's relaxation time at rest, λ₁/f(A = I): λ₁ but for FENE-P, whose f is
+    /// a = L²/(L² − 3) at rest (the relaxation's time-step limit).
+    pub fn relaxation_time(&self) -> Real {
+        match self.law {
+            Law::Fene(fene) => self.lambda / fene.f_at_rest(),
+            _ => self.lambda,
+        }
+    }
+
+    /// (tr A, L²) of a FENE fluid's stress, whose tr A must stay below L²; None for other laws.
+    pub fn extension(&self, tau: DMat2, tau_extra: Real) -> Option<(Real, Real)> {
+        match self.law {
+            Law::Fene(fene) if self.has_polymer() => Some(fene.extension(self, tau, tau_extra)),
+            _ => None,
         }
     }
 }

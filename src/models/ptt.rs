@@ -1,7 +1,7 @@
 //! Phan-Thien–Tanner: Oldroyd-B's rate with the relaxation scaled by f(tr τ) — linear,
 //! f = 1 + (ελ₁/η_p) tr τ (S8), or exponential, f = exp((ελ₁/η_p) tr τ). ε = 0 is Oldroyd-B.
 
-use super::{BETA, Constitutive, Key, Law, ModelFile, Rheology, Unit, WE, split};
+use super::{BETA, Constitutive, Key, Law, ModelFile, Rheology, Slider, Unit, WE, split};
 use crate::Real;
 
 /// PTT's extensional parameter ε.
@@ -11,6 +11,7 @@ pub const EPSILON: Key = Key {
     doc: "the PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)",
     range: (0.0, Real::INFINITY, true, false),
     default: None,
+    slider: Slider { range: (0.0, 1.0), logarithmic: false, start: 0.25 },
 };
 
 /// The form of f.
@@ -88,19 +89,10 @@ mod tests {
         DMat2::from_cols_array(&[0.0, 0.0, rate, 0.0])
     }
 
-    /// Integrates Dτ/Dt under a fixed velocity gradient with RK4 (independent of the solver's
-    /// integrator, so this checks the rate function alone).
+    /// Dτ/Dt integrated under a fixed planar velocity gradient by the rheometer's RK4 (independent
+    /// of the solver's integrator, so this checks the rate function alone), n steps to `t_end`.
     fn integrate(r: &Rheology, k: DMat2, t_end: Real, n: usize) -> DMat2 {
-        let dt = t_end / n as Real;
-        let mut tau = DMat2::ZERO;
-        for _ in 0..n {
-            let k1 = r.stress_rate(k, tau);
-            let k2 = r.stress_rate(k, tau + k1 * (dt / 2.0));
-            let k3 = r.stress_rate(k, tau + k2 * (dt / 2.0));
-            let k4 = r.stress_rate(k, tau + k3 * dt);
-            tau += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
-        }
-        tau
+        crate::rheometer::integrate(r, k, 0.0, t_end, t_end / n as Real, |_, _, _| {}).0
     }
 
     #[test]
@@ -154,19 +146,19 @@ mod tests {
         let (mut tau, mut hoop) = (DMat2::ZERO, 0.0);
         let dt = 1e-4;
         for _ in 0..5000 {
-            let (d, dh) = r.axisymmetric_stress_rate(k, a, tau, hoop);
+            let (d, dh) = r.stress_rate(k, a, tau, hoop);
             tau += d * dt;
             hoop += dh * dt;
         }
         assert!(hoop > 0.1 && (hoop - tau.x_axis.x).abs() < 1e-12 * hoop, "{hoop} vs {}", tau.x_axis.x);
-        let (_, dh) = r.axisymmetric_stress_rate(DMat2::ZERO, 0.0, DMat2::ZERO, 2.0);
+        let (_, dh) = r.stress_rate(DMat2::ZERO, 0.0, DMat2::ZERO, 2.0);
         assert!((dh + r.f(2.0) * 2.0 / r.lambda).abs() < 1e-12);
     }
 
     #[test]
     fn newtonian_has_no_polymer_stress() {
         let r = law(Law::Newtonian, 1.0, 0.0, 1.0);
-        assert_eq!(r.stress_rate(simple_shear(1.0), DMat2::ZERO), DMat2::ZERO);
+        assert_eq!(r.stress_rate(simple_shear(1.0), 0.0, DMat2::ZERO, 0.0), (DMat2::ZERO, 0.0));
     }
 
     #[test]
@@ -174,7 +166,7 @@ mod tests {
         let r = law(ptt(Kind::Exponential, 0.3), 0.1, 0.9, 0.5);
         let k = DMat2::from_cols_array(&[0.3, -1.2, 0.7, -0.3]);
         let tau = DMat2::from_cols_array(&[0.4, 0.2, 0.2, -0.1]);
-        let d = r.stress_rate(k, tau);
+        let d = r.stress_rate(k, 0.0, tau, 0.0).0;
         assert_eq!(d.x_axis.y, d.y_axis.x);
     }
 }

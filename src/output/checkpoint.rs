@@ -22,7 +22,9 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 pub const MAGIC: &[u8; 8] = b"PTTSPHCK";
-pub const FORMAT_VERSION: u32 = 1;
+/// 2: the polymer stress outside the plane in every run (`tau_extra`, and the wall dummies'), and the
+/// 1-D reference's whole stress.
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 /// Everything a headless run carries from one step to the next.

@@ -32,7 +32,7 @@ struct Row {
     p: Real,
     rho: Real,
     tau: DMat2,
-    tau_hoop: Real,
+    tau_extra: Real,
     kind: i32,
 }
 
@@ -69,7 +69,6 @@ impl VtkWriter {
 fn rows(solver: &Solver) -> Vec<Row> {
     let s = &solver.state;
     let params = &solver.params;
-    let hoop = |i: usize| s.tau_hoop.get(i).copied().unwrap_or(0.0);
     let mut rows: Vec<Row> = (0..s.len())
         .map(|i| Row {
             x: s.x[i],
@@ -77,7 +76,7 @@ fn rows(solver: &Solver) -> Vec<Row> {
             p: solver.pressure(i),
             rho: s.rho[i],
             tau: s.tau[i],
-            tau_hoop: hoop(i),
+            tau_extra: s.tau_extra[i],
             kind: KIND_FLUID,
         })
         .collect();
@@ -86,18 +85,18 @@ fn rows(solver: &Solver) -> Vec<Row> {
     for wall in &params.walls {
         for &x in &wall.particles {
             // The Shepard wall stress (S13) is gathered afresh each step and not kept.
-            let tau = match params.wall_stress {
-                WallStress::Constitutive => s.wall_tau[dummy],
-                WallStress::Shepard => DMat2::from_cols_array(&[Real::NAN; 4]),
+            let (tau, tau_extra) = match params.wall_stress {
+                WallStress::Constitutive => (s.wall_tau[dummy], s.wall_tau_extra[dummy]),
+                WallStress::Shepard => (DMat2::from_cols_array(&[Real::NAN; 4]), Real::NAN),
             };
             let p = params.eos.pressure(rho0);
-            rows.push(Row { x, v: wall.velocity, p, rho: rho0, tau, tau_hoop: Real::NAN, kind: KIND_WALL });
+            rows.push(Row { x, v: wall.velocity, p, rho: rho0, tau, tau_extra, kind: KIND_WALL });
             dummy += 1;
         }
     }
     for m in solver.mirrors() {
         let p = params.eos.pressure(m.rho);
-        rows.push(Row { x: m.x, v: m.v, p, rho: m.rho, tau: m.tau, tau_hoop: Real::NAN, kind: KIND_IMAGE });
+        rows.push(Row { x: m.x, v: m.v, p, rho: m.rho, tau: m.tau, tau_extra: Real::NAN, kind: KIND_IMAGE });
     }
     rows
 }
@@ -111,10 +110,10 @@ const ARRAYS: [Array; 8] = [
     ("tau_xx", 1, |r| [r.tau.x_axis.x, 0.0, 0.0]),
     ("tau_xy", 1, |r| [r.tau.y_axis.x, 0.0, 0.0]),
     ("tau_yy", 1, |r| [r.tau.y_axis.y, 0.0, 0.0]),
-    // τ_θθ, axisymmetric runs only.
-    ("tau_tt", 1, |r| [r.tau_hoop, 0.0, 0.0]),
+    // τ_θθ of an axisymmetric run, named tau_zz in a planar one (the out-of-plane component).
+    ("tau_tt", 1, |r| [r.tau_extra, 0.0, 0.0]),
     ("tr_tau", 1, |r| {
-        [r.tau.x_axis.x + r.tau.y_axis.y + if r.tau_hoop.is_nan() { 0.0 } else { r.tau_hoop }, 0.0, 0.0]
+        [r.tau.x_axis.x + r.tau.y_axis.y + if r.tau_extra.is_nan() { 0.0 } else { r.tau_extra }, 0.0, 0.0]
     }),
 ];
 
@@ -150,9 +149,7 @@ fn polydata(rows: &[Row], time: Real, axisymmetric: bool, case_name: &str) -> Ve
     let _ = writeln!(xml, "<!-- {} -->", case_name.replace("--", "-"));
     let _ = writeln!(xml, "<PointData Scalars=\"p\" Vectors=\"velocity\">");
     for (name, components, value) in ARRAYS {
-        if name == "tau_tt" && !axisymmetric {
-            continue;
-        }
+        let name = if name == "tau_tt" && !axisymmetric { "tau_zz" } else { name };
         let head = format!("<DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"{components}\"");
         let data = f64s(&mut rows.iter().flat_map(|r| value(r).into_iter().take(components)));
         array(&mut xml, &mut blocks, head, data);

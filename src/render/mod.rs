@@ -23,8 +23,8 @@ pub struct Snapshot {
     pub rho: Vec<Real>,
     pub p: Vec<Real>,
     pub tau: Vec<DMat2>,
-    /// τ_θθ of an axisymmetric run (empty when planar), for tr τ.
-    pub tau_hoop: Vec<Real>,
+    /// The polymer stress outside the plane (τ_zz planar, τ_θθ round), for tr τ.
+    pub tau_extra: Vec<Real>,
     pub walls: Vec<DVec2>,
     /// World rectangle (lower-left, upper-right) that the frame shows [m].
     pub view: (DVec2, DVec2),
@@ -58,7 +58,7 @@ impl Snapshot {
             rho: s.rho.clone(),
             p: (0..s.len()).map(|i| solver.pressure(i)).collect(),
             tau: s.tau.clone(),
-            tau_hoop: s.tau_hoop.clone(),
+            tau_extra: s.tau_extra.clone(),
             walls: solver.params.walls.iter().flat_map(wall_points).collect(),
             view,
             axis: None,
@@ -70,7 +70,7 @@ impl Snapshot {
             snapshot.rho.extend_from_within(..n);
             snapshot.p.extend_from_within(..n);
             snapshot.tau.extend(s.tau.iter().map(|&t| axis.reflect_tensor(t)));
-            snapshot.tau_hoop.extend_from_within(..n);
+            snapshot.tau_extra.extend_from_within(..n);
             let mirrored: Vec<DVec2> = snapshot.walls.iter().map(|&x| axis.reflect(x)).collect();
             snapshot.walls.extend(mirrored);
             let (lo, hi) = view;
@@ -169,7 +169,7 @@ impl Field {
             Field::TauXx => t.x_axis.x,
             Field::TauXy => t.y_axis.x,
             Field::TauYy => t.y_axis.y,
-            Field::TauTrace => t.x_axis.x + t.y_axis.y + s.tau_hoop.get(i).copied().unwrap_or(0.0),
+            Field::TauTrace => t.x_axis.x + t.y_axis.y + s.tau_extra.get(i).copied().unwrap_or(0.0),
         }
     }
 }

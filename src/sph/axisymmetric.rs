@@ -9,7 +9,7 @@
 //! - momentum: ρ Dv/Dt = (1/r)∇·(rσ) − σ_θθ e_r/r, i.e. ∂σ_rr/∂r + ∂σ_rz/∂z + (σ_rr − σ_θθ)/r
 //!   radially and ∂σ_rz/∂r + ∂σ_zz/∂z + σ_rz/r axially;
 //! - the hoop component of the velocity gradient k_θθ = v_r/r and of the stress τ_θθ, whose rate
-//!   is S11's diagonal with k_θθ ([`crate::models::Rheology::axisymmetric_stress_rate`]).
+//!   is S11's diagonal with k_θθ ([`crate::models::Rheology::stress_rate`]).
 //!
 //! The momentum equation's SPH form, with p = p_b + p′ (the background and the acoustic pressure)
 //! and r_j signed (negative for a ghost):

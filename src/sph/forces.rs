@@ -22,7 +22,7 @@ use multiversion::multiversion;
 /// Axisymmetric runs: the Shepard averages also take the axis ghosts of the fluid, with their
 /// areas and reflected τ, and every fluid particle gets its hoop force.
 pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
-    let (eta_s, eos) = (params.rheology.eta_s, params.eos);
+    let (rheology, eos) = (&params.rheology, params.eos);
     let art = params.artificial_stress;
     let layout = s.images.layout(params, s.n_fluid);
     let (neighbours, kern, sums, mu) = (&s.neighbours, &s.kern, &s.sums, &s.mu);
@@ -58,7 +58,8 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
         let k = layout.velocity_gradient(n, sums);
-        let sigma = equations::total_stress(p, eta_s, k, tau);
+        let k_hoop = if source < layout.n_fluid { sums[source].k_hoop } else { 0.0 };
+        let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
         if sigma == DMat2::ZERO {
             // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
             return (DMat2::ZERO, DMat2::ZERO, 0.0);
@@ -98,9 +99,9 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
 /// The hoop force per unit mass of fluid particle i (see [`super::axisymmetric`]).
 #[inline]
 fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &PairSums, i: usize) -> DVec2 {
-    let (rho, eta_s) = (state.rho[i], params.rheology.eta_s);
+    let (rho, eta_s) = (state.rho[i], params.rheology.solvent_viscosity(sums.k, sums.k_hoop));
     let deviator = (sums.k + sums.k.transpose()) * eta_s + state.tau[i];
-    let hoop_deviator = 2.0 * eta_s * sums.k_hoop + state.tau_hoop[i];
+    let hoop_deviator = 2.0 * eta_s * sums.k_hoop + state.tau_extra[i];
     let p_acoustic = params.eos.pressure(rho) - params.eos.p_b;
     axis.hoop_acceleration(state.x[i], rho, deviator, hoop_deviator, p_acoustic)
 }

@@ -2,6 +2,7 @@
 //! stops with (step, time, particle, quantity, value and limit).
 
 use super::Real;
+use crate::models::Rheology;
 use glam::{DMat2, DVec2};
 
 /// Thresholds past which a run is declared diverged.
@@ -19,16 +20,31 @@ pub struct Guard {
 pub(super) type Flag = (Quantity, Real, Real);
 
 impl Guard {
-    /// The first watched quantity of one fluid particle that is out of bounds.
-    pub(super) fn flag(&self, x: DVec2, v: DVec2, rho: Real, tau: DMat2, rho0: Real) -> Option<Flag> {
+    /// The first watched quantity of one fluid particle that is out of bounds; `tau` is its
+    /// polymer stress (the plane block and the component outside the plane) under `rheology`.
+    pub(super) fn flag(
+        &self,
+        x: DVec2,
+        v: DVec2,
+        rho: Real,
+        tau: (DMat2, Real),
+        rheology: &Rheology,
+        rho0: Real,
+    ) -> Option<Flag> {
         let finite = [
             ("position", x.is_finite()),
             ("velocity", v.is_finite()),
             ("density", rho.is_finite()),
-            ("polymer stress", tau.is_finite()),
+            ("polymer stress", tau.0.is_finite() && tau.1.is_finite()),
         ];
         if let Some((field, _)) = finite.iter().find(|(_, ok)| !ok) {
             return Some((Quantity::NonFinite(field), Real::NAN, 0.0));
+        }
+        // A FENE dumbbell stretched to its length: tr A < L² (or a state no A gives).
+        if let Some((trace, l2)) = rheology.extension(tau.0, tau.1)
+            && !(trace > 0.0 && trace < l2)
+        {
+            return Some((Quantity::Extension, trace, l2));
         }
         let dev = (rho / rho0 - 1.0).abs();
         if dev > self.max_density_deviation {
@@ -49,6 +65,8 @@ pub enum Quantity {
     /// Out of the domain box along this coordinate.
     LeftDomain(&'static str),
     Clustering,
+    /// A FENE conformation's tr A at or beyond L².
+    Extension,
 }
 
 /// Why and where a run stopped.
@@ -72,6 +90,12 @@ impl std::fmt::Display for Divergence {
             Quantity::LeftDomain(axis) => {
                 format!(
                     "left the domain: {axis} = {:.4e} m beyond its bound {:.4e} m",
+                    self.value, self.limit
+                )
+            }
+            Quantity::Extension => {
+                format!(
+                    "FENE dumbbells at full extension: tr A = {:.6} of the conformation reached L² = {}",
                     self.value, self.limit
                 )
             }
@@ -100,7 +124,8 @@ mod tests {
             min_pair_distance: 0.0,
             domain: (DVec2::new(0.0, 0.0), DVec2::new(0.25, 0.12)),
         };
-        let flag = |x: DVec2| guard.flag(x, DVec2::ZERO, 1000.0, DMat2::ZERO, 1000.0);
+        let newtonian = Rheology { eta_s: 1.0, eta_p: 0.0, lambda: 0.0, law: crate::models::Law::Newtonian };
+        let flag = |x: DVec2| guard.flag(x, DVec2::ZERO, 1000.0, (DMat2::ZERO, 0.0), &newtonian, 1000.0);
         assert_eq!(flag(DVec2::new(0.1, 0.05)), None);
         assert_eq!(flag(DVec2::new(0.1, -1e-7)), Some((Quantity::LeftDomain("y"), -1e-7, 0.0)));
         assert_eq!(flag(DVec2::new(0.3, 0.05)), Some((Quantity::LeftDomain("x"), 0.3, 0.25)));

@@ -18,8 +18,10 @@ use crate::team::Team;
 use glam::{DMat2, DVec2};
 
 /// The evolving state: the fluid particles, and the wall dummies' polymer stress when it is
-/// integrated ([`super::WallStress::Constitutive`]; empty otherwise). Axisymmetric runs add each
-/// particle's hoop stress τ_θθ and its fixed ring mass (both empty in planar runs).
+/// integrated ([`super::WallStress::Constitutive`]; empty otherwise). The polymer stress has the
+/// plane block τ and one diagonal component outside the plane, τ_zz of a planar run or the hoop
+/// stress τ_θθ of an axisymmetric one (`tau_extra`). Axisymmetric runs add each particle's fixed
+/// ring mass (empty in planar runs).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct FluidState {
     pub x: Vec<DVec2>,
@@ -27,7 +29,8 @@ pub struct FluidState {
     pub rho: Vec<Real>,
     pub tau: Vec<DMat2>,
     pub wall_tau: Vec<DMat2>,
-    pub tau_hoop: Vec<Real>,
+    pub tau_extra: Vec<Real>,
+    pub wall_tau_extra: Vec<Real>,
     /// M_i = 2π r_i ρ_i A_i [kg], fixed.
     pub ring_mass: Vec<Real>,
 }
@@ -92,8 +95,9 @@ impl FluidState {
         acceleration: impl Fn(usize) -> DVec2 + Sync,
         sums: &[PairSums],
     ) -> (Option<(usize, Flag)>, Real) {
-        let (half_dt, guard, rho0) = (0.5 * params.dt, &params.guard, params.eos.rho0);
-        let Self { x, v, rho, tau, .. } = self;
+        let (half_dt, guard, rho0, rheology) =
+            (0.5 * params.dt, &params.guard, params.eos.rho0, &params.rheology);
+        let Self { x, v, rho, tau, tau_extra, .. } = self;
         let leaves = leaves(v).zip(accel.chunks_mut(LEAF)).zip(sums.chunks(LEAF));
         team.map_reduce(
             leaves,
@@ -102,7 +106,9 @@ impl FluidState {
                 for (i, ((v, a), sums)) in (i0..).zip(v.iter_mut().zip(a).zip(sums)) {
                     *a = acceleration(i); // S10
                     *v += *a * half_dt; // the closing kick
-                    flagged = flagged.or_else(|| guard.flag(x[i], *v, rho[i], tau[i], rho0).map(|f| (i, f)));
+                    flagged = flagged.or_else(|| {
+                        guard.flag(x[i], *v, rho[i], (tau[i], tau_extra[i]), rheology, rho0).map(|f| (i, f))
+                    });
                     nearest = nearest.min(sums.nearest);
                 }
                 (flagged, nearest)
@@ -116,42 +122,34 @@ impl FluidState {
     /// gradient, from the pair sums of the fluid and then the wall dummies (whose τ is integrated
     /// with [`super::WallStress::Constitutive`]).
     pub(super) fn advance_material(&mut self, team: &Team, dt: Real, rheology: &Rheology, sums: &[PairSums]) {
-        let midpoint = |k: DMat2, tau: DMat2| {
-            let half = tau + rheology.stress_rate(k, tau) * (0.5 * dt);
-            tau + rheology.stress_rate(k, half) * dt
+        // The midpoint rule on (τ, τ_extra) together.
+        let midpoint = |t: &PairSums, tau: DMat2, extra: Real| {
+            let rate = |tau, extra| rheology.stress_rate(t.k, t.k_hoop, tau, extra);
+            let (d, de) = rate(tau, extra);
+            let (d, de) = rate(tau + d * (0.5 * dt), extra + de * (0.5 * dt));
+            (tau + d * dt, extra + de * dt)
         };
         let (fluid, wall) = sums.split_at(self.x.len());
-        let Self { rho, tau, tau_hoop, wall_tau, .. } = self;
-        if tau_hoop.is_empty() {
-            let fluid_leaves = rho.chunks_mut(LEAF).zip(tau.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
-            team.for_each(fluid_leaves, |((rho, tau), sums)| {
-                for ((rho, tau), t) in rho.iter_mut().zip(tau).zip(sums) {
-                    *rho += t.drho * dt;
-                    *tau = midpoint(t.k, *tau);
-                }
-            });
-        } else {
-            // The same midpoint rule on (τ, τ_θθ) together.
-            let rate = |t: &PairSums, tau, hoop| rheology.axisymmetric_stress_rate(t.k, t.k_hoop, tau, hoop);
-            let fluid_leaves = rho
-                .chunks_mut(LEAF)
-                .zip(tau.chunks_mut(LEAF))
-                .zip(tau_hoop.chunks_mut(LEAF))
-                .zip(fluid.chunks(LEAF));
-            team.for_each(fluid_leaves, |(((rho, tau), hoop), sums)| {
-                for (((rho, tau), hoop), t) in rho.iter_mut().zip(tau).zip(hoop).zip(sums) {
-                    *rho += t.drho * dt;
-                    let (d, dh) = rate(t, *tau, *hoop);
-                    let (d, dh) = rate(t, *tau + d * (0.5 * dt), *hoop + dh * (0.5 * dt));
-                    (*tau, *hoop) = (*tau + d * dt, *hoop + dh * dt);
-                }
-            });
-        }
-        team.for_each(wall_tau.chunks_mut(LEAF).zip(wall.chunks(LEAF)), |(wall_tau, sums)| {
-            for (tau, t) in wall_tau.iter_mut().zip(sums) {
+        let Self { rho, tau, tau_extra, wall_tau, wall_tau_extra, .. } = self;
+        let fluid_leaves = rho
+            .chunks_mut(LEAF)
+            .zip(tau.chunks_mut(LEAF))
+            .zip(tau_extra.chunks_mut(LEAF))
+            .zip(fluid.chunks(LEAF));
+        team.for_each(fluid_leaves, |(((rho, tau), extra), sums)| {
+            for (((rho, tau), extra), t) in rho.iter_mut().zip(tau).zip(extra).zip(sums) {
+                *rho += t.drho * dt;
+                (*tau, *extra) = midpoint(t, *tau, *extra);
+            }
+        });
+        let wall_leaves =
+            wall_tau.chunks_mut(LEAF).zip(wall_tau_extra.chunks_mut(LEAF)).zip(wall.chunks(LEAF));
+        team.for_each(wall_leaves, |((wall_tau, extra), sums)| {
+            for ((tau, extra), t) in wall_tau.iter_mut().zip(extra).zip(sums) {
                 // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
-                if t.k != DMat2::ZERO || *tau != DMat2::ZERO {
-                    *tau = Wall::without_normal_stress(midpoint(t.k, *tau));
+                if t.k != DMat2::ZERO || *tau != DMat2::ZERO || *extra != 0.0 {
+                    let (new, new_extra) = midpoint(t, *tau, *extra);
+                    (*tau, *extra) = (Wall::without_normal_stress(new), new_extra);
                 }
             }
         });
