@@ -20,7 +20,9 @@ pub struct BenchCase {
 /// 0.4, r₀ = 1/400: 64 000 fluid particles, h = 0.9 r₀), and the paper-resolution PTT drop at
 /// impact, planar and round (the same drop, axisymmetric: half as many particles, with the axis
 /// ghosts and the hoop terms).
-pub const CASES: [BenchCase; 4] = [
+/// The drop's other fluids (Giesekus, FENE-P, Carreau–Yasuda) give the new models' cost per
+/// particle-step beside drop-ptt's.
+pub const CASES: [BenchCase; 7] = [
     BenchCase { name: "channel-seed", file: "poiseuille_ptt", overrides: &[], steps: 400 },
     BenchCase {
         name: "channel-newtonian",
@@ -36,6 +38,24 @@ pub const CASES: [BenchCase; 4] = [
         name: "drop-round",
         file: "drop_ptt_impact",
         overrides: &["drop.symmetry=axisymmetric"],
+        steps: 200,
+    },
+    BenchCase {
+        name: "drop-giesekus",
+        file: "drop_ptt_impact",
+        overrides: &["model.constitutive=giesekus", "model.alpha=0.2"],
+        steps: 200,
+    },
+    BenchCase {
+        name: "drop-fene-p",
+        file: "drop_ptt_impact",
+        overrides: &["model.constitutive=fene-p", "model.extensibility=100"],
+        steps: 200,
+    },
+    BenchCase {
+        name: "drop-carreau",
+        file: "drop_ptt_impact",
+        overrides: &["model.constitutive=carreau-yasuda", "model.power_index=0.5", "model.carreau_we=1"],
         steps: 200,
     },
 ];

@@ -26,13 +26,19 @@ pub const CASES: &[BuiltinCase] = shipped!(
     "poiseuille_newtonian",
     "poiseuille_oldroyd_b",
     "poiseuille_ptt",
+    "poiseuille_giesekus",
+    "poiseuille_fene_p",
+    "poiseuille_carreau",
     "pipe_newtonian",
     "pipe_oldroyd_b",
     "pipe_ptt",
+    "pipe_fene_p",
     "drop_newtonian",
     "drop_ptt",
     "drop_ptt_impact",
     "drop_axisymmetric",
+    "drop_giesekus",
+    "drop_fene_p",
 );
 
 /// The built-in case of this name; `name.toml` and `cases/name.toml` name it too.

@@ -95,21 +95,21 @@ enum Action {
     /// Particle-steps per second of the benchmark cases, with 1 and 2 threads.
     Bench {
         /// Only the cases whose name contains this (ceiling, render, channel-seed, channel-newtonian,
-        /// drop-ptt).
+        /// drop-ptt, drop-round, drop-giesekus, drop-fene-p, drop-carreau).
         #[arg(long)]
         only: Option<String>,
         /// Repeats per measurement (the median is printed).
         #[arg(long, default_value_t = 3)]
         repeats: usize,
     },
-    /// Regenerate the seed paper's figures 2–7 and the round drop's 8–9 (PNG plots and the runs behind them).
+    /// Regenerate the seed paper's figures 2–7, the round drop's 8–9 and the models on the drop, 10 (PNG plots and the runs behind them).
     Figures {
         #[arg(long, default_value = "out/figures")]
         out: PathBuf,
         /// Coarse resolution: the whole set in a few minutes on 2 cores.
         #[arg(long)]
         quick: bool,
-        /// Only these figures, e.g. --only 3,8 (numbers 2 to 9).
+        /// Only these figures, e.g. --only 3,8 (numbers 2 to 10).
         #[arg(long, value_delimiter = ',')]
         only: Option<Vec<u32>>,
     },

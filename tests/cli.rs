@@ -38,10 +38,23 @@ fn invalid_values_exit_2_and_name_the_key() {
         assert!(stderr(&o).contains(key), "--set {set}: message does not name {key}: {}", stderr(&o));
         assert!(!out.exists(), "--set {set}: wrote {}", out.display());
     }
-    // A model's own key is checked where the model reads it: PTT's ε.
-    let o = headless("cases/poiseuille_ptt.toml", &scratch("invalid_eps"), &["--set", "model.epsilon=-0.1"]);
-    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("model.epsilon"), "{}", stderr(&o));
+    // A model's own key is checked where the model reads it, named with its range: PTT's ε,
+    // Giesekus's α, FENE's L², Carreau–Yasuda's n and λ_c.
+    let own = [
+        ("cases/poiseuille_ptt.toml", "model.epsilon=-0.1", "must lie in [0, ∞)"),
+        ("cases/poiseuille_giesekus.toml", "model.alpha=0.7", "must lie in [0, 0.5]"),
+        ("cases/poiseuille_fene_p.toml", "model.extensibility=2", "must lie in (3, ∞)"),
+        ("cases/poiseuille_carreau.toml", "model.power_index=0", "must lie in (0, ∞)"),
+        ("cases/poiseuille_carreau.toml", "model.carreau_we=-1", "must lie in [0, ∞)"),
+    ];
+    for (case, set, range) in own {
+        let out = scratch("invalid_own");
+        let o = headless(case, &out, &["--set", set]);
+        let key = set.split('=').next().unwrap();
+        assert_eq!(o.status.code(), Some(2), "--set {set}: {}", stderr(&o));
+        assert!(stderr(&o).contains(key) && stderr(&o).contains(range), "--set {set}: {}", stderr(&o));
+        assert!(!out.exists(), "--set {set}: wrote {}", out.display());
+    }
     // The soak reads its --set like headless does.
     let o = bin().args(["soak", "--steps", "1", "--set", "time.dt=0"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2), "soak: {}", stderr(&o));
@@ -594,9 +607,11 @@ fn a_running_row_is_not_run_twice() {
 }
 
 /// `ptt-sph rheology --compare` against the closed forms: Oldroyd-B's constant viscosity and
-/// N₁ = 2η_pλγ̇², linear PTT's η = η_s + η_p/f and N₁ = 2η_pλγ̇²/f² with f³ − f² − 2εWi² = 0, and
-/// Oldroyd-B's start-up of extension; each to 1e-6 relative. The drop's fluid: η_s = 0.4,
-/// η_p = 3.6 Pa·s, λ = 0.02 s, ε = 0.01.
+/// N₁ = 2η_pλγ̇², linear PTT's η = η_s + η_p/f and N₁ = 2η_pλγ̇²/f² with f³ − f² − 2εWi² = 0,
+/// FENE-P's η = η_s + aη_p/f with L²f³ − (L² + 3a)f² − 2aWi² = 0 (largest root), FENE-CR's constant
+/// η and N₁ = 2η_pλγ̇²/f with f = [1 + √(1 + 8Wi²/(L² − 3))]/2, Carreau's η₀[1 + (λγ̇)²]^(−1/4) (n = ½,
+/// λ_c = λ, η₀ = η_s + η_p), and Oldroyd-B's start-up of extension; each to 1e-6 relative. The drop's
+/// fluid: η_s = 0.4, η_p = 3.6 Pa·s, λ = 0.02 s, ε = 0.01; L² = 100.
 #[test]
 fn the_rheometer_matches_the_closed_forms() {
     let out = scratch("rheology");
@@ -608,7 +623,11 @@ fn the_rheometer_matches_the_closed_forms() {
         text.lines()
             .skip(1)
             .map(|l| {
-                let (model, rest) = l.split_once(',').unwrap();
+                // The model's cell is quoted where its label has a comma (Carreau–Yasuda's).
+                let (model, rest) = match l.strip_prefix('"') {
+                    Some(q) => q.split_once("\",").unwrap(),
+                    None => l.split_once(',').unwrap(),
+                };
                 (model.to_string(), rest.split(',').map(|v| v.parse().unwrap()).collect())
             })
             .collect()
@@ -617,7 +636,8 @@ fn the_rheometer_matches_the_closed_forms() {
         assert!((got / want - 1.0).abs() < 1e-6, "{what}: {got} against {want}");
     };
     let shear = rows("shear.csv");
-    assert_eq!(shear.len(), 5 * 25, "five models, 25 shear rates");
+    assert_eq!(shear.len(), 8 * 25, "eight models, 25 shear rates");
+    let (l2, mut checked) = (100.0f64, 0);
     for (model, v) in &shear {
         let (g, eta, n1) = (v[0], v[1], v[2]);
         match model.as_str() {
@@ -634,9 +654,34 @@ fn the_rheometer_matches_the_closed_forms() {
                 close(&format!("PTT η at Wi = {wi}"), eta, eta_s + eta_p / f);
                 close(&format!("PTT N₁ at Wi = {wi}"), n1, 2.0 * eta_p * lambda * g * g / (f * f));
             }
-            _ => {}
+            "FENE-P L² = 100" => {
+                let (wi, a) = (lambda * g, l2 / (l2 - 3.0));
+                let mut f: f64 = a + 2.0 * wi; // Newton from above the largest root
+                for _ in 0..200 {
+                    let (p, dp) = (
+                        l2 * f.powi(3) - (l2 + 3.0 * a) * f * f - 2.0 * a * wi * wi,
+                        3.0 * l2 * f * f - 2.0 * (l2 + 3.0 * a) * f,
+                    );
+                    f -= p / dp;
+                }
+                close(&format!("FENE-P η at Wi = {wi}"), eta, eta_s + a * eta_p / f);
+            }
+            "FENE-CR L² = 100" => {
+                let wi = lambda * g;
+                let f = (1.0 + (1.0 + 8.0 * wi * wi / (l2 - 3.0)).sqrt()) / 2.0;
+                close("FENE-CR η", eta, eta_s + eta_p);
+                close(&format!("FENE-CR N₁ at Wi = {wi}"), n1, 2.0 * eta_p * lambda * g * g / f);
+            }
+            m if m.starts_with("Carreau") => {
+                let eta0 = eta_s + eta_p;
+                close(&format!("Carreau η at {g}"), eta, eta0 * (1.0 + (lambda * g).powi(2)).powf(-0.25));
+                assert_eq!(n1, 0.0, "an inelastic fluid has no N₁");
+            }
+            _ => continue,
         }
+        checked += 1;
     }
+    assert_eq!(checked, 5 * 25, "each checked model at every rate");
     // Oldroyd-B, start-up of extension at Wi = λε̇ < ½: τ_zz − τ_rr = η_pε̇ [2(1 − e^{−(1−2Wi)s})/(1−2Wi)
     // + (1 − e^{−(1+Wi)s})/(1+Wi)], s = t/λ; η_E⁺ = 3η_s + (τ_zz − τ_rr)/ε̇.
     let ext = rows("extension.csv");
