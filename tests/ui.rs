@@ -69,17 +69,18 @@ fn each_slider_reaches_the_solver() {
             panic!("{label}: no parameter command in {sent:?}")
         };
         let got = match label {
-            "ε" => m.epsilon,
-            "We" => m.we,
-            "β" => m.beta,
-            _ => m.re,
+            "ε" => m.model.epsilon.unwrap(),
+            "We" => m.model.we.unwrap(),
+            "β" => m.model.beta.unwrap(),
+            _ => m.model.re,
         };
         assert!((got - value).abs() < 1e-9, "{label}: solver got {got}, slider set {value}");
     }
 }
 
 /// A parameter the chosen model does not read is greyed out: PTT has no α, Oldroyd-B neither ε
-/// nor α, Giesekus no ε, Newtonian none but Re; the model change sent names the model.
+/// nor α, Giesekus no ε, FENE its L², Carreau–Yasuda its own four but not We and β, Newtonian none
+/// but Re; the model change sent names the model.
 #[test]
 fn sliders_the_model_does_not_use_are_greyed_out() {
     let (app, commands) = explorer();
@@ -90,10 +91,13 @@ fn sliders_the_model_does_not_use_are_greyed_out() {
     };
     assert!(!disabled(&h, "ε") && !disabled(&h, "We") && !disabled(&h, "β"), "PTT reads ε, We, β");
     assert!(disabled(&h, "α"), "PTT has no α");
-    let cases: [(&str, &[&str], &[&str]); 3] = [
-        ("Oldroyd-B", &["ε", "α"], &["We", "β", "Re"]),
-        ("Giesekus", &["ε"], &["α", "We", "β", "Re"]),
-        ("Newtonian", &["ε", "α", "We", "β"], &["Re"]),
+    let cases: [(&str, &[&str], &[&str]); 6] = [
+        ("Oldroyd-B", &["ε", "α", "L²"], &["We", "β", "Re"]),
+        ("Giesekus", &["ε", "L²"], &["α", "We", "β", "Re"]),
+        ("FENE-P", &["ε", "α", "n"], &["L²", "We", "β", "Re"]),
+        ("FENE-CR", &["ε", "α", "η_∞/η₀"], &["L²", "We", "β", "Re"]),
+        ("Carreau–Yasuda", &["ε", "α", "L²", "We", "β"], &["n", "a", "λ_c U/L", "η_∞/η₀", "Re"]),
+        ("Newtonian", &["ε", "α", "L²", "We", "β", "n"], &["Re"]),
     ];
     for (model, greyed, live) in cases {
         h.get_by_role_and_label(Role::ComboBox, "model").click();
@@ -108,7 +112,7 @@ fn sliders_the_model_does_not_use_are_greyed_out() {
         }
         let sent: Vec<Command> = commands.try_iter().collect();
         assert!(
-            matches!(sent.last(), Some(Command::SetModel(m)) if m.constitutive.to_string() == model),
+            matches!(sent.last(), Some(Command::SetModel(m)) if m.model.constitutive.to_string() == model),
             "{sent:?}"
         );
     }
@@ -174,11 +178,11 @@ fn the_solver_thread_refuses_an_invalid_parameter_and_keeps_running() {
     let worker_case = case.clone();
     let thread = std::thread::spawn(move || worker::run(worker_case, command_rx, frame_tx, || {}));
     let mut bad = worker::ModelChange::of(&case);
-    bad.beta = 0.0;
+    bad.model.beta = Some(0.0);
     command_tx.send(Command::SetModel(bad)).unwrap();
     let mut good = Some(worker::ModelChange::of(&case));
     if let Some(g) = good.as_mut() {
-        g.epsilon = 0.3;
+        g.model.epsilon = Some(0.3);
     }
     let (mut refused, mut applied, mut last_case, mut advanced) = (None, false, None, false);
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);

@@ -3,7 +3,8 @@
 //! with `try_send`, and probe samples that could not be delivered travel with the next frame).
 
 use crate::analysis::probes::{ProbeRow, Reference};
-use crate::case::{ArtificialStressSpec, Case, CaseError, Constitutive};
+use crate::case::{ArtificialStressSpec, Case, CaseError};
+use crate::models::ModelFile;
 use crate::output::checkpoint::{Checkpoint, CheckpointError, RunProgress};
 use crate::render::Snapshot;
 use crate::run::{Advanced, Run};
@@ -14,44 +15,30 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::time::{Duration, Instant};
 
-/// The rheology and artificial stress a user can change while a run goes on.
+/// The rheology and artificial stress a user can change while a run goes on: the `[model]` table
+/// (the model and every key the explorer's sliders set) and the artificial stress.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelChange {
-    pub constitutive: Constitutive,
-    pub epsilon: Real,
-    pub we: Real,
-    pub re: Real,
-    pub beta: Real,
-    /// Giesekus's mobility α.
-    pub alpha: Real,
+    pub model: ModelFile,
     pub artificial_stress: ArtificialStressSpec,
 }
 
 impl ModelChange {
     pub fn of(case: &Case) -> Self {
-        let m = case.model();
-        Self {
-            constitutive: m.constitutive,
-            epsilon: m.epsilon.unwrap_or_default(),
-            we: m.we.unwrap_or_default(),
-            re: m.re,
-            beta: m.beta.unwrap_or_default(),
-            alpha: m.alpha.unwrap_or_default(),
-            artificial_stress: case.artificial_stress().clone(),
-        }
+        Self { model: case.model().clone(), artificial_stress: case.artificial_stress().clone() }
     }
 
     /// The case with this change applied, validated.
     pub fn apply_to(&self, case: &Case) -> Result<Case, crate::case::CaseError> {
-        let a = &self.artificial_stress;
-        // The keys the chosen model reads; the others keep what the case has.
-        let uses = |name: &str| self.constitutive.unit().keys().iter().any(|k| k.name == name);
-        let own = [("epsilon", self.epsilon), ("we", self.we), ("beta", self.beta), ("alpha", self.alpha)];
-        let sets: Vec<String> = [format!("model.constitutive={}", serde_name(&self.constitutive))]
+        let (a, m) = (&self.artificial_stress, &self.model);
+        // The keys the chosen model reads (a key the table lacks at its default or the slider's
+        // start); the others keep what the case has.
+        let own = m.constitutive.unit().keys().iter().map(|k| (k.name, k.shown(m)));
+        let sets: Vec<String> = [format!("model.constitutive={}", serde_name(&m.constitutive))]
             .into_iter()
-            .chain(own.iter().filter(|(k, _)| uses(k)).map(|(k, v)| format!("model.{k}={v}")))
+            .chain(own.map(|(k, v)| format!("model.{k}={v}")))
             .chain([
-                format!("model.re={}", self.re),
+                format!("model.re={}", m.re),
                 format!("artificial_stress.form={}", a.form),
                 format!("artificial_stress.coefficient={}", a.coefficient),
                 format!("artificial_stress.pair_weight={}", a.pair_weight),

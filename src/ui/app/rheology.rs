@@ -9,11 +9,14 @@ impl Explorer {
     pub(super) fn rheology_ui(&mut self, ui: &mut egui::Ui) {
         ui.heading("Rheology");
         let mut m = self.controls.model.clone();
-        egui::ComboBox::from_label("model").selected_text(m.constitutive.to_string()).show_ui(ui, |ui| {
-            for v in Constitutive::ALL {
-                ui.selectable_value(&mut m.constitutive, v, v.to_string());
-            }
-        });
+        egui::ComboBox::from_label("model").selected_text(m.model.constitutive.to_string()).show_ui(
+            ui,
+            |ui| {
+                for v in Constitutive::ALL {
+                    ui.selectable_value(&mut m.model.constitutive, v, v.to_string());
+                }
+            },
+        );
         let scales = self.case.as_deref().map(|c| {
             let p = c.physics();
             format!(
@@ -24,23 +27,29 @@ impl Explorer {
             )
         });
         let scales = scales.unwrap_or_default();
-        // A parameter the model does not read is shown greyed, with the reason.
-        let unit = m.constitutive.unit();
-        let uses = |name: &str| unit.keys().iter().any(|k| k.name == name);
-        let unused = format!("not used by the {} model", m.constitutive);
-        ui.add_enabled(uses("epsilon"), egui::Slider::new(&mut m.epsilon, 0.0..=1.0).text("ε"))
-            .on_hover_text("PTT extensional parameter ε in f = 1 + ελ₁ tr τ/η_p (0: Oldroyd-B)")
-            .on_disabled_hover_text(format!("ε: {unused}"));
-        ui.add_enabled(uses("alpha"), egui::Slider::new(&mut m.alpha, 0.0..=0.5).text("α"))
-            .on_hover_text("Giesekus mobility α in τ + λ₁τ∇ + (αλ₁/η_p) τ·τ = η_p γ̇ (0: Oldroyd-B)")
-            .on_disabled_hover_text(format!("α: {unused}"));
-        ui.add_enabled(uses("we"), egui::Slider::new(&mut m.we, 0.01..=10.0).logarithmic(true).text("We"))
-            .on_hover_text(format!("Weissenberg number We = λ₁U/L, with {scales}"))
-            .on_disabled_hover_text(format!("We: {unused}"));
-        ui.add_enabled(uses("beta"), egui::Slider::new(&mut m.beta, 0.0..=1.0).text("β"))
-            .on_hover_text("viscosity ratio β = η_s/η, η = η_s + η_p")
-            .on_disabled_hover_text(format!("β: {unused}: the whole viscosity is the solvent's"));
-        ui.add(egui::Slider::new(&mut m.re, 0.01..=100.0).logarithmic(true).text("Re"))
+        // Every model's parameters; one the chosen model does not read is greyed, with the reason.
+        let unit = m.model.constitutive.unit();
+        let unused = format!("not used by the {} model", m.model.constitutive);
+        for key in Constitutive::all_keys() {
+            let uses = unit.keys().iter().any(|k| k.name == key.name);
+            let mut v = key.shown(&m.model);
+            let (lo, hi) = key.slider.range;
+            let slider =
+                egui::Slider::new(&mut v, lo..=hi).logarithmic(key.slider.logarithmic).text(key.symbol);
+            let hover = match key.name {
+                "we" => format!("{}, with {scales}", key.doc),
+                _ => key.doc.to_string(),
+            };
+            let why = if key.name == "beta" { ": the whole viscosity is the solvent's" } else { "" };
+            let response = ui
+                .add_enabled(uses, slider)
+                .on_hover_text(hover)
+                .on_disabled_hover_text(format!("{}: {unused}{why}", key.symbol));
+            if response.changed() {
+                m.model.set(key.name, Some(v));
+            }
+        }
+        ui.add(egui::Slider::new(&mut m.model.re, 0.01..=100.0).logarithmic(true).text("Re"))
             .on_hover_text(format!("Reynolds number Re = ρUL/η, with {scales}"));
         ui.label("artificial stress");
         egui::ComboBox::from_label("form").selected_text(m.artificial_stress.form.to_string()).show_ui(
