@@ -1,4 +1,4 @@
-//! The seed paper's figures 2–7 and the round drop's 8–9: every point is an ordinary headless run
+//! The seed paper's figures 2–7, the round drop's 8–9 and the models on the drop, 10: every point is an ordinary headless run
 //! in a folder of its own; plots are read back from those folders' CSV files.
 
 use crate::analysis::Table;
@@ -75,18 +75,56 @@ impl Plan {
 }
 
 /// The figures `figures` draws, with the number of runs behind each (4 and 5 share theirs).
-pub const FIGURES: [(u32, u64); 8] = [(2, 1), (3, 1), (4, 9), (5, 9), (6, 2), (7, 4), (8, 1), (9, 6)];
+pub const FIGURES: [(u32, u64); 9] =
+    [(2, 1), (3, 1), (4, 9), (5, 9), (6, 2), (7, 4), (8, 1), (9, 6), (10, 2 * MODEL_FLUIDS.len() as u64)];
 
-/// Regenerates the seed's figures 2–7, and figures 8–9 of the round drop, into `out` (PNG plots
+/// The fluids of fig 10: label and `--set`s, the same η₀, λ, β and Re (the seed drop's). The
+/// Carreau–Yasuda fluid is fitted to the linear PTT's shear viscosity ([`carreau_fit`]).
+const MODEL_FLUIDS: [(&str, &[&str]); 6] = [
+    ("Oldroyd-B", &["model.constitutive=oldroyd-b"]),
+    ("linear PTT ε = 0.25", &["model.constitutive=ptt-linear", "model.epsilon=0.25"]),
+    ("Giesekus α = 0.2", &["model.constitutive=giesekus", "model.alpha=0.2"]),
+    ("FENE-P L² = 100", &["model.constitutive=fene-p", "model.extensibility=100"]),
+    ("FENE-CR L² = 100", &["model.constitutive=fene-cr", "model.extensibility=100"]),
+    ("Carreau–Yasuda", &["model.constitutive=carreau-yasuda"]),
+];
+
+/// A Carreau fluid (a = 2) with linear PTT's shear viscosity at ε = 0.25 and the case's β and We:
+/// η_∞/η₀ = β (the solvent), n = 1/3 (PTT's η_p/f falls as (λγ̇)^(−2/3)), and λ_c so that η(γ̇) is
+/// PTT's at λγ̇ = 1: (1 + (λ_cγ̇)²)^((n−1)/2) = 1/f(Wi = 1). The `--set`s, and λ_c/λ.
+pub fn carreau_fit(case: &Case) -> (Vec<String>, Real) {
+    let r = case.rheology();
+    let ptt = crate::models::Rheology {
+        law: crate::models::Law::Ptt(crate::models::ptt::PttLaw {
+            kind: crate::models::ptt::Kind::Linear,
+            epsilon: 0.25,
+        }),
+        ..r
+    };
+    let (tau_xy, _) = crate::rheometer::steady_shear(&ptt, 1.0 / r.lambda);
+    let ratio = tau_xy / (r.eta_p / r.lambda); // 1/f at Wi = 1
+    let n = 1.0 / 3.0;
+    let lambda_c = (ratio.powf(2.0 / (n - 1.0)) - 1.0).sqrt();
+    let (we, beta) = (case.model().we.unwrap_or(1.0), r.eta_s / (r.eta_s + r.eta_p));
+    let sets = vec![
+        format!("model.power_index={n}"),
+        "model.yasuda=2".to_string(),
+        format!("model.carreau_we={}", lambda_c * we),
+        format!("model.viscosity_ratio_inf={beta}"),
+    ];
+    (sets, lambda_c)
+}
+
+/// Regenerates the seed's figures 2–7, figures 8–9 of the round drop and 10 of the models, into `out` (PNG plots
 /// plus the run folders behind them); `only` picks some of them by number.
 pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), SweepError> {
     if let Some(bad) = only.and_then(|o| o.iter().find(|n| !FIGURES.iter().any(|(f, _)| f == *n))) {
-        return Err(SweepError::Input(format!("--only {bad}: no such figure; figures are 2 to 9")));
+        return Err(SweepError::Input(format!("--only {bad}: no such figure; figures are 2 to 10")));
     }
     let want = |n: u32| only.is_none_or(|o| o.contains(&n));
     let want_45 = want(4) || want(5);
     let runs_of = |n: u32| FIGURES.iter().find(|(f, _)| *f == n).map_or(0, |(_, r)| *r);
-    let total: u64 = [2, 3, 6, 7, 8, 9].into_iter().filter(|&n| want(n)).map(runs_of).sum::<u64>()
+    let total: u64 = [2, 3, 6, 7, 8, 9, 10].into_iter().filter(|&n| want(n)).map(runs_of).sum::<u64>()
         + if want_45 { runs_of(4) } else { 0 };
     let progress = Progress::new(total);
     // The drops' D₀ [m] and time unit D/V [s].
@@ -274,8 +312,60 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
         .map_err(io)?;
     }
 
+    if want(10) {
+        // Fig 10: the seed's drop, planar and round, with every model at the same η₀, λ, β, Re.
+        progress.log("fig 10: the drop with each model");
+        let base = Case::builtin("drop_ptt", &plan.drop).map_err(SweepError::Invalid)?;
+        let (carreau, _) = carreau_fit(&base);
+        let mut series = vec![];
+        // Each symmetry with its own validated artificial stress, as in fig 9.
+        for (symmetry, weight) in [("planar", "excess"), ("axisymmetric", "seed")] {
+            let fluids: Vec<(&str, Vec<String>)> = MODEL_FLUIDS
+                .iter()
+                .map(|(label, sets)| {
+                    let own = sets.iter().map(|s| s.to_string());
+                    let fit = if label.starts_with("Carreau") { carreau.clone() } else { vec![] };
+                    let geometry = vec![
+                        format!("drop.symmetry={symmetry}"),
+                        format!("artificial_stress.pair_weight={weight}"),
+                    ];
+                    (*label, [plan.drop.clone(), geometry, own.collect(), fit].concat())
+                })
+                .collect();
+            let pts: Vec<(String, Point)> = fluids
+                .par_iter()
+                .map(|(label, sets)| {
+                    let name = format!("fig10_{symmetry}_{}", slug(label));
+                    Ok((label.to_string(), one("drop_ptt", sets, &name)?))
+                })
+                .collect::<Result<_, SweepError>>()?;
+            for (label, p) in pts {
+                let r0 = p.case.discretisation().spacing;
+                let d = Table::read(&p.dir.join("probes.csv")).map_err(io)?.xy("t", "body_width");
+                let d = d.into_iter().map(|(t, w)| (t / time_unit, (w + r0) / d0)).collect();
+                series.push(match symmetry {
+                    "planar" => Curve::dashed(format!("planar, {label}"), d),
+                    _ => Curve::solid(format!("round, {label}"), d),
+                });
+            }
+        }
+        line_chart(
+            &out.join("fig10_drop_models.png"),
+            "Fig 10: the seed's drop with each model, planar (dashed) and round (solid)",
+            "t [D/V]",
+            "(body width + r₀)/D₀",
+            &series,
+        )
+        .map_err(io)?;
+    }
+
     progress.finish();
     Ok(())
+}
+
+/// A label as a folder name: letters and digits, the rest as '_'.
+fn slug(label: &str) -> String {
+    label.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect()
 }
 
 /// The round drop benchmark (Figueiredo et al. 2016, as reproduced by an independent VOF code):
