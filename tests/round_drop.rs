@@ -93,3 +93,25 @@ fn the_spreading_round_drop_keeps_its_particles_apart() {
     .expect("stable");
     assert!(worst < 0.2, "{:.1} % of the particles paired", 100.0 * worst);
 }
+
+#[test]
+fn the_local_pairing_probe_is_the_nearest_neighbour_over_the_particles_own_spacing() {
+    // Planar: the own spacing is r₀, so min_pair_local equals min_pair_r0. Round: each ring's is
+    // √(μ/ρ), which the outward-moving rings shrink below r₀, so the same closest pair is more of
+    // its own spacings apart than of r₀; the paired share is a fraction.
+    let planar = Case::builtin("drop_ptt", &["discretisation.spacing=8e-4".into(), "time.end=0.035".into()])
+        .expect("valid");
+    let s = simulate(&planar, |_| {}).expect("stable");
+    let row = drop_probes(&s);
+    assert_eq!(row.get("min_pair_local"), row.get("min_pair_r0"));
+    let c = case(&["discretisation.spacing=5e-4", "time.end=0.05"]);
+    let s = simulate(&c, |_| {}).expect("stable");
+    let row = drop_probes(&s);
+    let (local, r0, paired) = (
+        row.get("min_pair_local").unwrap(),
+        row.get("min_pair_r0").unwrap(),
+        row.get("paired_local").unwrap(),
+    );
+    assert!(local > 0.0 && local.is_finite() && local > r0, "local {local} against r₀'s {r0}");
+    assert!((0.0..=1.0).contains(&paired), "{paired}");
+}

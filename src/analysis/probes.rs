@@ -234,6 +234,8 @@ fn push_indicators(solver: &Solver, values: &mut Vec<(&'static str, Real)>) {
     values.push(("min_pair_r0", if ind.min_pair_distance.is_finite() { ind.min_pair_distance } else { 0.0 }));
     values.push(("max_tau", ind.max_tau));
     values.push(("max_speed", ind.max_speed));
+    values.push(("min_pair_local", if ind.min_pair_local.is_finite() { ind.min_pair_local } else { 0.0 }));
+    values.push(("paired_local", ind.paired_local));
 }
 
 /// The share of the fluid particles that have another fluid particle closer than `distance`:

@@ -87,6 +87,22 @@ impl Scratch {
         (0..self.n_fluid).fold(0, |best, i| if nearest(i) < nearest(best) { i } else { best })
     }
 
+    /// Each fluid particle's nearest fluid neighbour in units of its own spacing ℓ_i — √(μ_i/ρ_i), the
+    /// square root of its meridian-plane area, in an axisymmetric run; r₀ (`spacing`) in a planar one:
+    /// the smallest over the fluid and the share of the fluid below `bound` (∞ and 0 before the
+    /// first pair pass).
+    pub fn local_pairing(&self, axisymmetric: bool, spacing: Real, bound: Real) -> (Real, Real) {
+        let n = self.n_fluid.min(self.sums.len()).min(self.volume.len());
+        let ratio = |i: usize| {
+            let own = if axisymmetric { self.volume[i].sqrt() } else { spacing };
+            self.sums[i].nearest / own
+        };
+        let (min, below) = (0..n)
+            .map(ratio)
+            .fold((Real::INFINITY, 0usize), |(m, b), r| (m.min(r), b + usize::from(r < bound)));
+        (min, below as Real / n.max(1) as Real)
+    }
+
     /// The smallest nearest-neighbour distance of the fluid [m].
     pub fn nearest_pair(&self) -> Real {
         self.sums[..self.n_fluid].iter().fold(Real::INFINITY, |r, t| r.min(t.nearest))

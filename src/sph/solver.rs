@@ -12,6 +12,9 @@ use super::{Real, max_abs};
 use crate::team::Team;
 use glam::DVec2;
 
+/// A pair closer than this fraction of a particle's own spacing counts as paired.
+pub const PAIRED: Real = 0.25;
+
 /// Cheap health indicators of the current state.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Indicators {
@@ -19,6 +22,11 @@ pub struct Indicators {
     pub density_deviation: Real,
     /// Smallest fluid–fluid pair distance / r₀ in the last neighbour list.
     pub min_pair_distance: Real,
+    /// Smallest over the fluid of the nearest fluid neighbour's distance over the particle's own
+    /// spacing (√(μ/ρ) round, r₀ planar; [`Scratch::local_pairing`]).
+    pub min_pair_local: Real,
+    /// Share of the fluid whose nearest neighbour is closer than [`PAIRED`] of its own spacing.
+    pub paired_local: Real,
     /// max over the fluid of the largest |τ^{ab}| [Pa].
     pub max_tau: Real,
     /// max |v| over the fluid [m/s].
@@ -207,9 +215,14 @@ impl Solver {
     pub fn indicators(&self) -> Indicators {
         let rho0 = self.params.eos.rho0;
         let s = &self.state;
+        let axisymmetric = self.params.axisymmetry.is_some();
+        let (min_pair_local, paired_local) =
+            self.scratch.local_pairing(axisymmetric, self.params.spacing, PAIRED);
         Indicators {
             density_deviation: s.rho.iter().fold(0.0, |a, r| a.max((r / rho0 - 1.0).abs())),
             min_pair_distance: self.min_pair,
+            min_pair_local,
+            paired_local,
             max_tau: s.tau.iter().fold(0.0, |a, t| a.max(max_abs(*t))),
             max_speed: s.v.iter().fold(0.0, |a, v| a.max(v.length())),
         }
