@@ -21,14 +21,15 @@ pub(super) type Flag = (Quantity, Real, Real);
 
 impl Guard {
     /// The first watched quantity of one fluid particle that is out of bounds; `tau` is its
-    /// polymer stress (the plane block and the component outside the plane) under `rheology`.
+    /// polymer stress (the plane block and the component outside the plane), and `extensible` the
+    /// rheology where it bounds the dumbbells' extension (FENE; `None` otherwise).
     pub(super) fn flag(
         &self,
         x: DVec2,
         v: DVec2,
         rho: Real,
         tau: (DMat2, Real),
-        rheology: &Rheology,
+        extensible: Option<&Rheology>,
         rho0: Real,
     ) -> Option<Flag> {
         let finite = [
@@ -41,7 +42,7 @@ impl Guard {
             return Some((Quantity::NonFinite(field), Real::NAN, 0.0));
         }
         // A FENE dumbbell stretched to its length: tr A < L² (or a state no A gives).
-        if let Some((trace, l2)) = rheology.extension(tau.0, tau.1)
+        if let Some((trace, l2)) = extensible.and_then(|r| r.extension(tau.0, tau.1))
             && !(trace > 0.0 && trace < l2)
         {
             return Some((Quantity::Extension, trace, l2));
@@ -124,8 +125,7 @@ mod tests {
             min_pair_distance: 0.0,
             domain: (DVec2::new(0.0, 0.0), DVec2::new(0.25, 0.12)),
         };
-        let newtonian = Rheology { eta_s: 1.0, eta_p: 0.0, lambda: 0.0, law: crate::models::Law::Newtonian };
-        let flag = |x: DVec2| guard.flag(x, DVec2::ZERO, 1000.0, (DMat2::ZERO, 0.0), &newtonian, 1000.0);
+        let flag = |x: DVec2| guard.flag(x, DVec2::ZERO, 1000.0, (DMat2::ZERO, 0.0), None, 1000.0);
         assert_eq!(flag(DVec2::new(0.1, 0.05)), None);
         assert_eq!(flag(DVec2::new(0.1, -1e-7)), Some((Quantity::LeftDomain("y"), -1e-7, 0.0)));
         assert_eq!(flag(DVec2::new(0.3, 0.05)), Some((Quantity::LeftDomain("x"), 0.3, 0.25)));

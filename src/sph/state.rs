@@ -95,8 +95,9 @@ impl FluidState {
         acceleration: impl Fn(usize) -> DVec2 + Sync,
         sums: &[PairSums],
     ) -> (Option<(usize, Flag)>, Real) {
-        let (half_dt, guard, rho0, rheology) =
-            (0.5 * params.dt, &params.guard, params.eos.rho0, &params.rheology);
+        let (half_dt, guard, rho0) = (0.5 * params.dt, &params.guard, params.eos.rho0);
+        // The rheology, where the guard must watch the dumbbells' extension (FENE).
+        let extensible = params.rheology.extension(DMat2::ZERO, 0.0).map(|_| &params.rheology);
         let Self { x, v, rho, tau, tau_extra, .. } = self;
         let leaves = leaves(v).zip(accel.chunks_mut(LEAF)).zip(sums.chunks(LEAF));
         team.map_reduce(
@@ -107,7 +108,7 @@ impl FluidState {
                     *a = acceleration(i); // S10
                     *v += *a * half_dt; // the closing kick
                     flagged = flagged.or_else(|| {
-                        guard.flag(x[i], *v, rho[i], (tau[i], tau_extra[i]), rheology, rho0).map(|f| (i, f))
+                        guard.flag(x[i], *v, rho[i], (tau[i], tau_extra[i]), extensible, rho0).map(|f| (i, f))
                     });
                     nearest = nearest.min(sums.nearest);
                 }
