@@ -84,6 +84,27 @@ fn giesekus_pipe() {
 }
 
 #[test]
+fn fene_cr_pipe() {
+    let sets = ["model.constitutive=fene-cr", "time.end=6"];
+    let run = centreline_against_the_reference("cases/pipe_fene_p.toml", &sets, PIPE_U);
+    check("FENE-CR L² = 100, pipe", run, 0.1581139);
+}
+
+#[test]
+fn carreau_pipe() {
+    // λ_c = 1 s in the pipe's time unit R/U = 1/0.1581139 s; steady by t ≈ 1 (its slowest mode
+    // decays as e^{−9.1 t}).
+    let sets = [
+        "model.constitutive=carreau-yasuda",
+        "model.power_index=0.5",
+        "model.carreau_we=0.1581139",
+        "time.end=1.5",
+    ];
+    let run = centreline_against_the_reference("cases/pipe_fene_p.toml", &sets, PIPE_U);
+    check("Carreau n = 0.5, pipe", run, 0.1601065);
+}
+
+#[test]
 fn a_fene_dumbbell_at_full_extension_stops_the_run_with_its_diagnosis() {
     // L² = 3.01 leaves the dumbbells no room (tr A = 3 at rest): the channel's first shear drives
     // tr A past L² within a few steps, and the run stops naming the quantity and its limit.

@@ -66,7 +66,7 @@ impl Reference {
         match self {
             Reference::Newtonian(_) => "Newtonian start-up series (Morris, Fox & Zhu 1997)",
             Reference::OldroydB(_) => "Oldroyd-B start-up (Waters & King 1970)",
-            Reference::Line(_) => "1-D method of lines, 200 cells, RK4 (no analytical transient exists)",
+            Reference::Line(_) => "1-D method of lines, 200 cells (100 without polymer), RK4 (no analytical transient exists)",
             Reference::Pipe(_) => "pipe start-up, 2000 Bessel modes (Waters & King 1970)",
         }
     }
