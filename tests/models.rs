@@ -115,3 +115,17 @@ fn a_fene_dumbbell_at_full_extension_stops_the_run_with_its_diagnosis() {
     let text = e.to_string();
     assert!(text.contains("FENE dumbbells at full extension") && text.contains("L² = 3.01"), "{text}");
 }
+
+#[test]
+fn fene_p_alone_moves_the_out_of_plane_stress_of_a_planar_flow() {
+    // FENE-P's f couples A_zz to the plane (τ_zz ≠ 0 under shear); Oldroyd-B's τ_zz, from rest,
+    // stays exactly 0 (probe max_tau_extra).
+    let run = |sets: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let c = Case::load(Path::new("cases/poiseuille_fene_p.toml"), &sets).expect("valid");
+        let s = simulate(&c, |_| {}).expect("stable");
+        c.flow().probes(&s, None).get("max_tau_extra").expect("max_tau_extra")
+    };
+    assert!(run(&["time.end=0.5"]) > 1e-6);
+    assert_eq!(run(&["time.end=0.5", "model.constitutive=oldroyd-b"]), 0.0);
+}

@@ -66,7 +66,9 @@ impl Reference {
         match self {
             Reference::Newtonian(_) => "Newtonian start-up series (Morris, Fox & Zhu 1997)",
             Reference::OldroydB(_) => "Oldroyd-B start-up (Waters & King 1970)",
-            Reference::Line(_) => "1-D method of lines, 200 cells (100 without polymer), RK4 (no analytical transient exists)",
+            Reference::Line(_) => {
+                "1-D method of lines, 200 cells (100 without polymer), RK4 (no analytical transient exists)"
+            }
             Reference::Pipe(_) => "pipe start-up, 2000 Bessel modes (Waters & King 1970)",
         }
     }
@@ -236,6 +238,7 @@ fn push_indicators(solver: &Solver, values: &mut Vec<(&'static str, Real)>) {
     values.push(("max_speed", ind.max_speed));
     values.push(("min_pair_local", if ind.min_pair_local.is_finite() { ind.min_pair_local } else { 0.0 }));
     values.push(("paired_local", ind.paired_local));
+    values.push(("max_tau_extra", ind.max_tau_extra));
 }
 
 /// The share of the fluid particles that have another fluid particle closer than `distance`:

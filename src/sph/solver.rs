@@ -27,8 +27,10 @@ pub struct Indicators {
     pub min_pair_local: Real,
     /// Share of the fluid whose nearest neighbour is closer than [`PAIRED`] of its own spacing.
     pub paired_local: Real,
-    /// max over the fluid of the largest |τ^{ab}| [Pa].
+    /// max over the fluid of the largest |τ^{ab}| of the plane block [Pa].
     pub max_tau: Real,
+    /// max over the fluid of |τ_zz| (planar) or |τ_θθ| (round), the component outside the plane [Pa].
+    pub max_tau_extra: Real,
     /// max |v| over the fluid [m/s].
     pub max_speed: Real,
 }
@@ -224,6 +226,7 @@ impl Solver {
             min_pair_local,
             paired_local,
             max_tau: s.tau.iter().fold(0.0, |a, t| a.max(max_abs(*t))),
+            max_tau_extra: s.tau_extra.iter().fold(0.0, |a, t| a.max(t.abs())),
             max_speed: s.v.iter().fold(0.0, |a, v| a.max(v.length())),
         }
     }
