@@ -91,8 +91,8 @@ const MODEL_FLUIDS: [(&str, &[&str]); 6] = [
 
 /// A Carreau fluid (a = 2) with linear PTT's shear viscosity at ε = 0.25 and the case's β and We:
 /// η_∞/η₀ = β (the solvent), n = 1/3 (PTT's η_p/f falls as (λγ̇)^(−2/3)), and λ_c so that η(γ̇) is
-/// PTT's at λγ̇ = 1: (1 + (λ_cγ̇)²)^((n−1)/2) = 1/f(Wi = 1). The `--set`s, and λ_c/λ.
-pub fn carreau_fit(case: &Case) -> (Vec<String>, Real) {
+/// PTT's at λγ̇ = 1: (1 + (λ_cγ̇)²)^((n−1)/2) = 1/f(Wi = 1). The `--set`s.
+pub fn carreau_fit(case: &Case) -> Vec<String> {
     let r = case.rheology();
     let ptt = crate::models::Rheology {
         law: crate::models::Law::Ptt(crate::models::ptt::PttLaw {
@@ -106,13 +106,12 @@ pub fn carreau_fit(case: &Case) -> (Vec<String>, Real) {
     let n = 1.0 / 3.0;
     let lambda_c = (ratio.powf(2.0 / (n - 1.0)) - 1.0).sqrt();
     let (we, beta) = (case.model().we.unwrap_or(1.0), r.eta_s / (r.eta_s + r.eta_p));
-    let sets = vec![
+    vec![
         format!("model.power_index={n}"),
         "model.yasuda=2".to_string(),
         format!("model.carreau_we={}", lambda_c * we),
         format!("model.viscosity_ratio_inf={beta}"),
-    ];
-    (sets, lambda_c)
+    ]
 }
 
 /// Regenerates the seed's figures 2–7, figures 8–9 of the round drop and 10 of the models, into `out` (PNG plots
@@ -316,7 +315,7 @@ pub fn figures(out: &Path, quick: bool, only: Option<&[u32]>) -> Result<(), Swee
         // Fig 10: the seed's drop, planar and round, with every model at the same η₀, λ, β, Re.
         progress.log("fig 10: the drop with each model");
         let base = Case::builtin("drop_ptt", &plan.drop).map_err(SweepError::Invalid)?;
-        let (carreau, _) = carreau_fit(&base);
+        let carreau = carreau_fit(&base);
         let mut series = vec![];
         // Each symmetry with its own validated artificial stress, as in fig 9.
         for (symmetry, weight) in [("planar", "excess"), ("axisymmetric", "seed")] {

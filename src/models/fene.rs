@@ -69,8 +69,9 @@ struct Conformation {
 }
 
 impl FeneLaw {
-    /// a = L²/(L² − 3) (FENE-P's shift; 1 for FENE-CR, whose stress is f(A − I)).
-    fn a(&self) -> Real {
+    /// f at rest, a = L²/(L² − 3) for FENE-P (also its stress's shift); 1 for FENE-CR, whose stress
+    /// is f(A − I).
+    pub fn f_at_rest(&self) -> Real {
         match self.kind {
             Kind::P => self.l2 / (self.l2 - 3.0),
             Kind::Cr => 1.0,
@@ -80,7 +81,7 @@ impl FeneLaw {
     /// A from τ, with s = λ/η_p. FENE-P: B = sτ + aI = fA, so tr B = f tr A and
     /// f = 1 + tr B/L². FENE-CR: C = sτ = f(A − I), so tr C = (f − 1)(L² − 3).
     fn conformation(&self, s: Real, tau: DMat2, tau_extra: Real) -> Conformation {
-        let (l2, a) = (self.l2, self.a());
+        let (l2, a) = (self.l2, self.f_at_rest());
         let (b, b_extra) = (tau * s, tau_extra * s);
         let tr_b = b.x_axis.x + b.y_axis.y + b_extra;
         match self.kind {
@@ -97,11 +98,6 @@ impl FeneLaw {
         }
     }
 
-    /// f at rest: a (FENE-P) or 1 (FENE-CR).
-    pub fn f_at_rest(&self) -> Real {
-        self.a()
-    }
-
     /// (tr A, L²) of a stress.
     pub fn extension(&self, r: &Rheology, tau: DMat2, tau_extra: Real) -> (Real, Real) {
         (self.conformation(r.lambda / r.eta_p, tau, tau_extra).trace, self.l2)
@@ -110,7 +106,7 @@ impl FeneLaw {
     /// Dτ/Dt of the plane block and of the third component under the velocity gradient k and
     /// the third component's k_extra.
     pub fn rate(&self, r: &Rheology, k: DMat2, k_extra: Real, tau: DMat2, tau_extra: Real) -> (DMat2, Real) {
-        let (lambda, l2, a) = (r.lambda, self.l2, self.a());
+        let (lambda, l2, a) = (r.lambda, self.l2, self.f_at_rest());
         let s = lambda / r.eta_p;
         let c = self.conformation(s, tau, tau_extra);
         let f = c.f;
@@ -152,7 +148,7 @@ mod tests {
             let tau = DMat2::from_cols_array(&[3.0, 0.7, 0.7, -0.4]);
             let c = law.conformation(r.lambda / r.eta_p, tau, -0.2);
             let back = match kind {
-                Kind::P => (c.plane * c.f - DMat2::IDENTITY * law.a()) * (r.eta_p / r.lambda),
+                Kind::P => (c.plane * c.f - DMat2::IDENTITY * law.f_at_rest()) * (r.eta_p / r.lambda),
                 Kind::Cr => (c.plane - DMat2::IDENTITY) * (c.f * r.eta_p / r.lambda),
             };
             assert!((back - tau).to_cols_array().iter().all(|e| e.abs() < 1e-13), "{kind:?}: {back}");
@@ -175,7 +171,7 @@ mod tests {
             let s = r.lambda / r.eta_p;
             let (tau, extra) = (DMat2::from_cols_array(&[2.0, 0.4, 0.4, 0.5]), 0.3);
             let c = law.conformation(s, tau, extra);
-            let (f, a) = (c.f, law.a());
+            let (f, a) = (c.f, law.f_at_rest());
             let relax = match kind {
                 Kind::P => (c.plane * f - DMat2::IDENTITY * a) * (-1.0 / r.lambda),
                 Kind::Cr => (c.plane - DMat2::IDENTITY) * (-f / r.lambda),

@@ -179,9 +179,6 @@ pub const BETA: Key = Key {
     slider: Slider { range: (0.0, 1.0), logarithmic: false, start: 0.1 },
 };
 
-/// `[model]`: the rheology in the paper's dimensionless groups. The keys a model does not read are
-/// kept (and written back) but warned of, so that `--set model.constitutive=…` switches the model
-/// of any case.
 /// The optional keys of [`ModelFile`], listed once: its `KEYS` and its field lookup.
 macro_rules! model_keys {
     ($($key:ident),* $(,)?) => {
@@ -209,6 +206,9 @@ macro_rules! model_keys {
 
 model_keys!(epsilon, we, beta, alpha, extensibility, power_index, yasuda, carreau_we, viscosity_ratio_inf);
 
+/// `[model]`: the rheology in the paper's dimensionless groups. The keys a model does not read are
+/// kept (and written back) but warned of, so that `--set model.constitutive=…` switches the model
+/// of any case.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModelFile {
@@ -395,10 +395,15 @@ impl Rheology {
         }
     }
 
+    /// Whether the law bounds the dumbbells' extension (FENE: tr A < L²).
+    pub fn is_extensible(&self) -> bool {
+        matches!(self.law, Law::Fene(_)) && self.has_polymer()
+    }
+
     /// (tr A, L²) of a FENE fluid's stress, whose tr A must stay below L²; None for other laws.
     pub fn extension(&self, tau: DMat2, tau_extra: Real) -> Option<(Real, Real)> {
         match self.law {
-            Law::Fene(fene) if self.has_polymer() => Some(fene.extension(self, tau, tau_extra)),
+            Law::Fene(fene) if self.is_extensible() => Some(fene.extension(self, tau, tau_extra)),
             _ => None,
         }
     }

@@ -11,7 +11,6 @@ use super::params::{Params, WallStress};
 use super::scratch::{LEAF, PairKernel, PairSums, Scratch, leaves};
 use super::state::FluidState;
 use super::walls::Wall;
-use crate::models::Law;
 use crate::team::Team;
 use glam::{DMat2, DVec2};
 use multiversion::multiversion;
@@ -59,14 +58,8 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
         let k = layout.velocity_gradient(n, sums);
-        let eta_s = match rheology.law {
-            Law::CarreauYasuda(_) => {
-                let k_hoop = if source < layout.n_fluid { sums[source].k_hoop } else { 0.0 };
-                rheology.solvent_viscosity(k, k_hoop)
-            }
-            _ => rheology.eta_s,
-        };
-        let sigma = equations::total_stress(p, eta_s, k, tau);
+        let k_hoop = if source < layout.n_fluid { sums[source].k_hoop } else { 0.0 };
+        let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
         if sigma == DMat2::ZERO {
             // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
             return (DMat2::ZERO, DMat2::ZERO, 0.0);

@@ -97,7 +97,7 @@ impl FluidState {
     ) -> (Option<(usize, Flag)>, Real) {
         let (half_dt, guard, rho0) = (0.5 * params.dt, &params.guard, params.eos.rho0);
         // The rheology, where the guard must watch the dumbbells' extension (FENE).
-        let extensible = params.rheology.extension(DMat2::ZERO, 0.0).map(|_| &params.rheology);
+        let extensible = params.rheology.is_extensible().then_some(&params.rheology);
         let Self { x, v, rho, tau, tau_extra, .. } = self;
         let leaves = leaves(v).zip(accel.chunks_mut(LEAF)).zip(sums.chunks(LEAF));
         team.map_reduce(
