@@ -48,17 +48,8 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
     };
-    // (σ/ρ², R, p′/ρ²) of particle n.
-    let stress = |n: usize| {
-        let rho = layout.placed(n, state, eos.rho0).2;
-        let (source, ghost) = layout.source(n);
-        let (p, tau) = match layout.origin(source) {
-            Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
-            Origin::Wall(..) => wall_values(source, source - layout.n_fluid),
-        };
-        let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
-        let k = layout.velocity_gradient(n, sums);
-        let k_hoop = if source < layout.n_fluid { sums[source].k_hoop } else { 0.0 };
+    // (σ/ρ², R, p′/ρ²) of a particle with pressure p, density ρ, velocity gradient k, k_θθ and τ.
+    let of_stress = |p: Real, rho: Real, k: DMat2, k_hoop: Real, tau: DMat2| {
         let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
         if sigma == DMat2::ZERO {
             // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
@@ -67,17 +58,45 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         let inv_rho2 = 1.0 / (rho * rho);
         (sigma * inv_rho2, art.tensor(sigma, p, rho), (p - eos.p_b) * inv_rho2)
     };
-    let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
+    let stress = |n: usize| {
+        if n < layout.n_fluid {
+            // The fluid, which is nearly every particle, without the images' lookups.
+            let rho = state.rho[n];
+            let k_hoop = layout.axis.map_or(0.0, |axis| axis.hoop_strain_rate(state.x[n], state.v[n]));
+            return of_stress(eos.pressure(rho), rho, sums[n].k, k_hoop, state.tau[n]);
+        }
+        let rho = layout.placed(n, state, eos.rho0).2;
+        let (source, ghost) = layout.source(n);
+        let (p, tau) = match layout.origin(source) {
+            Origin::Fluid(i) | Origin::Mirror(i, _) => (eos.pressure(rho), state.tau[i]),
+            Origin::Wall(..) => wall_values(source, source - layout.n_fluid),
+        };
+        let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
+        let k = layout.velocity_gradient(n, sums);
+        let k_hoop = match layout.axis {
+            Some(axis) if source < layout.n_fluid => axis.hoop_strain_rate(state.x[source], state.v[source]),
+            _ => 0.0,
+        };
+        of_stress(p, rho, k, k_hoop, tau)
+    };
     if params.axisymmetry.is_some() {
+        let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs.zip(s.p_acoustic_rho2.chunks_mut(LEAF)), |(((n0, sigma_rho2), r), q)| {
             for (n, ((sigma_rho2, r), q)) in (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q)) {
                 (*sigma_rho2, *r, *q) = stress(n);
             }
         });
     } else {
+        // Without artificial stress R is never read, and not written.
+        let active = art.is_active();
+        let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs, |((n0, sigma_rho2), r)| {
             for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
-                (*sigma_rho2, *r, _) = stress(n);
+                let (s, art, _) = stress(n);
+                *sigma_rho2 = s;
+                if active {
+                    *r = art;
+                }
             }
         });
     }
@@ -99,9 +118,10 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
 /// The hoop force per unit mass of fluid particle i (see [`super::axisymmetric`]).
 #[inline]
 fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &PairSums, i: usize) -> DVec2 {
-    let (rho, eta_s) = (state.rho[i], params.rheology.solvent_viscosity(sums.k, sums.k_hoop));
+    let k_hoop = axis.hoop_strain_rate(state.x[i], state.v[i]);
+    let (rho, eta_s) = (state.rho[i], params.rheology.solvent_viscosity(sums.k, k_hoop));
     let deviator = (sums.k + sums.k.transpose()) * eta_s + state.tau[i];
-    let hoop_deviator = 2.0 * eta_s * sums.k_hoop + state.tau_extra[i];
+    let hoop_deviator = 2.0 * eta_s * k_hoop + state.tau_extra[i];
     let p_acoustic = params.eos.pressure(rho) - params.eos.p_b;
     axis.hoop_acceleration(state.x[i], rho, deviator, hoop_deviator, p_acoustic)
 }

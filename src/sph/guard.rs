@@ -23,7 +23,32 @@ impl Guard {
     /// The first watched quantity of one fluid particle that is out of bounds; `tau` is its
     /// polymer stress (the plane block and the component outside the plane), and `extensible` the
     /// rheology where it bounds the dumbbells' extension (FENE; `None` otherwise).
+    #[inline]
     pub(super) fn flag(
+        &self,
+        x: DVec2,
+        v: DVec2,
+        rho: Real,
+        tau: (DMat2, Real),
+        extensible: Option<&Rheology>,
+        rho0: Real,
+    ) -> Option<Flag> {
+        // Every particle of a healthy run passes these few comparisons (a NaN fails them).
+        let (lo, hi) = self.domain;
+        let healthy = (rho / rho0 - 1.0).abs() <= self.max_density_deviation
+            && x.cmpge(lo).all()
+            && x.cmple(hi).all()
+            && v.is_finite()
+            && tau.0.is_finite()
+            && tau.1.is_finite()
+            && extensible.is_none();
+        if healthy { None } else { self.diagnose(x, v, rho, tau, extensible, rho0) }
+    }
+
+    /// [`Guard::flag`] for a particle that failed its quick look: which quantity, in a fixed order.
+    #[cold]
+    #[inline(never)]
+    fn diagnose(
         &self,
         x: DVec2,
         v: DVec2,

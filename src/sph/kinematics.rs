@@ -54,8 +54,7 @@ fn hoop_continuity(
     mut sums: PairSums,
 ) -> PairSums {
     if i < n_fluid {
-        sums.k_hoop = axis.hoop_strain_rate(pairs.x[i], pairs.v[i]);
-        sums.drho -= pairs.rho[i] * sums.k_hoop;
+        sums.drho -= pairs.rho[i] * axis.hoop_strain_rate(pairs.x[i], pairs.v[i]);
     }
     sums
 }
@@ -132,5 +131,5 @@ fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
             }
         }
     }
-    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous, k_hoop: 0.0 }
+    PairSums { k, drho: d_rho, nearest: if i < nf { r_min } else { Real::INFINITY }, viscous }
 }

@@ -252,21 +252,16 @@ pub(super) fn assemble(team: &Team, params: &Params, mass: Real, state: &FluidSt
             }
         });
     }
-    // The fluid as it is, then the dummies, mirrors and ghosts placed from their sources.
-    let nf = s.n_fluid;
-    s.x[..nf].copy_from_slice(&state.x);
-    s.v[..nf].copy_from_slice(&state.v);
-    s.rho[..nf].copy_from_slice(&state.rho);
-    let images = leaves(&mut s.x[nf..]).zip(s.v[nf..].chunks_mut(LEAF)).zip(s.rho[nf..].chunks_mut(LEAF));
-    team.for_each(images, |(((n0, x), v), rho)| {
-        for (n, ((x, v), rho)) in (nf + n0..).zip(x.iter_mut().zip(v).zip(rho)) {
-            (*x, *v, *rho) = layout.placed(n, state, params.eos.rho0);
-        }
-    });
-    let (mu, rho) = (&s.mu, &s.rho);
-    team.for_each(leaves(&mut s.volume), |(n0, volume)| {
-        for (n, volume) in (n0..).zip(volume) {
-            *volume = if axis.is_some() { mu[n] } else { mass } / rho[n];
+    // The fluid as it is, then the dummies, mirrors and ghosts placed from their sources, each
+    // with its area m/ρ (axisymmetric: μ/ρ), in one pass.
+    let (nf, rho0, mu) = (s.n_fluid, params.eos.rho0, &s.mu);
+    let runs =
+        leaves(&mut s.x).zip(s.v.chunks_mut(LEAF)).zip(s.rho.chunks_mut(LEAF)).zip(s.volume.chunks_mut(LEAF));
+    team.for_each(runs, |((((n0, x), v), rho), volume)| {
+        for (n, (((x, v), rho), volume)) in (n0..).zip(x.iter_mut().zip(v).zip(rho).zip(volume)) {
+            (*x, *v, *rho) =
+                if n < nf { (state.x[n], state.v[n], state.rho[n]) } else { layout.placed(n, state, rho0) };
+            *volume = if axis.is_some() { mu[n] } else { mass } / *rho;
         }
     });
     if axis.is_some() {

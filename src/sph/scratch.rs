@@ -69,8 +69,6 @@ pub(super) struct PairSums {
     /// −Σ_j Π_ij ∇_i W_ij, the artificial viscosity's acceleration over m; in axisymmetric runs with
     /// the plane masses inside the sum, so the acceleration itself.
     pub viscous: DVec2,
-    /// k_θθ = v_r/r (axisymmetric runs; zero otherwise and on the wall dummies).
-    pub k_hoop: Real,
 }
 
 /// Kernel values of one pair, computed once per evaluation and used by every pass.

@@ -97,9 +97,7 @@ impl Step<'_> {
         }
         self.timed(Stage::Kinematics, |s| kinematics::kinematics(s.team, s.params, s.mass, s.scratch));
         if let Some(dt) = material_dt {
-            self.timed(Stage::Integrate, |s| {
-                s.state.advance_material(s.team, dt, &s.params.rheology, &s.scratch.sums)
-            });
+            self.timed(Stage::Integrate, |s| s.state.advance_material(s.team, dt, s.params, &s.scratch.sums));
         }
         self.timed(Stage::Forces, |s| forces::stresses(s.team, s.params, s.mass, s.state, s.scratch));
     }

@@ -13,7 +13,6 @@ use super::neighbours::delta;
 use super::params::Params;
 use super::scratch::{LEAF, PairSums, leaves};
 use super::walls::Wall;
-use crate::models::Rheology;
 use crate::team::Team;
 use glam::{DMat2, DVec2};
 
@@ -122,25 +121,32 @@ impl FluidState {
     /// ρ += dt · Dρ/Dt (S9) and τ over dt by the midpoint rule of S11 under the step's velocity
     /// gradient, from the pair sums of the fluid and then the wall dummies (whose τ is integrated
     /// with [`super::WallStress::Constitutive`]).
-    pub(super) fn advance_material(&mut self, team: &Team, dt: Real, rheology: &Rheology, sums: &[PairSums]) {
-        // The midpoint rule on (τ, τ_extra) together.
-        let midpoint = |t: &PairSums, tau: DMat2, extra: Real| {
-            let rate = |tau, extra| rheology.stress_rate(t.k, t.k_hoop, tau, extra);
+    pub(super) fn advance_material(&mut self, team: &Team, dt: Real, params: &Params, sums: &[PairSums]) {
+        let (rheology, axis) = (&params.rheology, params.axisymmetry);
+        // The midpoint rule on (τ, τ_extra) together, with k_extra = k_θθ of a fluid ring (0 for a
+        // planar particle and for a dummy, which is at rest).
+        let midpoint = |t: &PairSums, k_extra: Real, tau: DMat2, extra: Real| {
+            let rate = |tau, extra| rheology.stress_rate(t.k, k_extra, tau, extra);
             let (d, de) = rate(tau, extra);
             let (d, de) = rate(tau + d * (0.5 * dt), extra + de * (0.5 * dt));
             (tau + d * dt, extra + de * dt)
         };
         let (fluid, wall) = sums.split_at(self.x.len());
-        let Self { rho, tau, tau_extra, wall_tau, wall_tau_extra, .. } = self;
-        let fluid_leaves = rho
-            .chunks_mut(LEAF)
-            .zip(tau.chunks_mut(LEAF))
-            .zip(tau_extra.chunks_mut(LEAF))
-            .zip(fluid.chunks(LEAF));
-        team.for_each(fluid_leaves, |(((rho, tau), extra), sums)| {
-            for (((rho, tau), extra), t) in rho.iter_mut().zip(tau).zip(extra).zip(sums) {
+        if !rheology.has_polymer() {
+            // τ of a fluid without polymer stays zero: only ρ advances.
+            team.for_each(self.rho.chunks_mut(LEAF).zip(fluid.chunks(LEAF)), |(rho, sums)| {
+                rho.iter_mut().zip(sums).for_each(|(rho, t)| *rho += t.drho * dt);
+            });
+            return;
+        }
+        let Self { x, v, rho, tau, tau_extra, wall_tau, wall_tau_extra, .. } = self;
+        let k_hoop = |i: usize| axis.map_or(0.0, |a| a.hoop_strain_rate(x[i], v[i]));
+        let fluid_leaves =
+            leaves(rho).zip(tau.chunks_mut(LEAF)).zip(tau_extra.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
+        team.for_each(fluid_leaves, |((((i0, rho), tau), extra), sums)| {
+            for (i, (((rho, tau), extra), t)) in (i0..).zip(rho.iter_mut().zip(tau).zip(extra).zip(sums)) {
                 *rho += t.drho * dt;
-                (*tau, *extra) = midpoint(t, *tau, *extra);
+                (*tau, *extra) = midpoint(t, k_hoop(i), *tau, *extra);
             }
         });
         let wall_leaves =
@@ -149,7 +155,7 @@ impl FluidState {
             for ((tau, extra), t) in wall_tau.iter_mut().zip(extra).zip(sums) {
                 // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
                 if t.k != DMat2::ZERO || *tau != DMat2::ZERO || *extra != 0.0 {
-                    let (new, new_extra) = midpoint(t, *tau, *extra);
+                    let (new, new_extra) = midpoint(t, 0.0, *tau, *extra);
                     (*tau, *extra) = (Wall::without_normal_stress(new), new_extra);
                 }
             }
