@@ -29,17 +29,30 @@ pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scrat
     let viscous = two_alpha_c_h > 0.0;
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     s.sums.resize(neighbours.n_targets(), PairSums::default());
-    fill_ranges(team, &mut s.kern, &neighbours.start, &mut s.sums, |i, out, sums| {
-        *sums = match (viscous, params.axisymmetry) {
-            (true, None) => kinematics_of::<true, false>(i, &pairs, out),
-            (false, None) => kinematics_of::<false, false>(i, &pairs, out),
-            (true, Some(axis)) => {
-                hoop_continuity(i, n_fluid, &pairs, axis, kinematics_of::<true, true>(i, &pairs, out))
-            }
-            (false, Some(axis)) => {
-                hoop_continuity(i, n_fluid, &pairs, axis, kinematics_of::<false, true>(i, &pairs, out))
-            }
-        };
+    // One instance of the pass per combination, chosen once, not per particle.
+    let (kern, sums) = (&mut s.kern, &mut s.sums);
+    match (viscous, params.axisymmetry) {
+        (true, None) => pass::<true, false>(team, &pairs, None, kern, sums),
+        (false, None) => pass::<false, false>(team, &pairs, None, kern, sums),
+        (true, Some(axis)) => pass::<true, true>(team, &pairs, Some(axis), kern, sums),
+        (false, Some(axis)) => pass::<false, true>(team, &pairs, Some(axis), kern, sums),
+    }
+}
+
+/// The pass over every target with its kernel values into `kern`, and the hoop part of continuity
+/// in an axisymmetric run.
+fn pass<const VISCOUS: bool, const AXISYMMETRIC: bool>(
+    team: &Team,
+    pairs: &Pairs,
+    axis: Option<Axisymmetry>,
+    kern: &mut [PairKernel],
+    sums: &mut [PairSums],
+) {
+    fill_ranges(team, kern, &pairs.neighbours.start, sums, |i, out, sums| {
+        *sums = kinematics_of::<VISCOUS, AXISYMMETRIC>(i, pairs, out);
+        if let Some(axis) = axis {
+            *sums = hoop_continuity(i, pairs.n_fluid, pairs, axis, *sums);
+        }
     });
 }
 
