@@ -28,15 +28,20 @@ def events(path):
     return {"max": (d[i1], t[i1]), "min": (d[i2], t[i2]), "plateau": (d[i3], t[i3])}, step
 
 
-runs = []
-for path in sys.argv[1:]:
-    ev, (step, t_step) = events(path + "/probes.csv")
-    runs.append((path, ev))
-    parts = []
-    for k, (v, tv) in ev.items():
-        b, tb = BENCH[k]
-        parts.append(f"{k} {v:.4f} at {tv:.3f} ({100 * (v / b - 1):+.2f} %, t {100 * (tv / tb - 1):+.1f} %)")
-    print(f"{path}: " + "; ".join(parts) + f"; largest step {step:.4f} at {t_step:.2f}")
-for (pa, a), (pb, b) in zip(runs, runs[1:]):
-    change = "; ".join(f"{k} {100 * (b[k][0] / a[k][0] - 1):+.2f} %" for k in a)
-    print(f"{pa} -> {pb}: {change}")
+def main():
+    runs = []
+    for path in sys.argv[1:]:
+        ev, (step, t_step) = events(path + "/probes.csv")
+        runs.append((path, ev))
+        parts = []
+        for k, (v, tv) in ev.items():
+            b, tb = BENCH[k]
+            parts.append(f"{k} {v:.4f} at {tv:.3f} ({100 * (v / b - 1):+.2f} %, t {100 * (tv / tb - 1):+.1f} %)")
+        print(f"{path}: " + "; ".join(parts) + f"; largest step {step:.4f} at {t_step:.2f}")
+    for (pa, a), (pb, b) in zip(runs, runs[1:]):
+        change = "; ".join(f"{k} {100 * (b[k][0] / a[k][0] - 1):+.2f} %" for k in a)
+        print(f"{pa} -> {pb}: {change}")
+
+
+if __name__ == "__main__":
+    main()
