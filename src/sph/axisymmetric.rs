@@ -80,6 +80,12 @@ impl Axisymmetry {
         v.dot(self.radial) / self.regularised_radius(x)
     }
 
+    /// k_θθ of a particle at x moving at v in a round run (`axis`), 0 in a planar one.
+    #[inline]
+    pub fn hoop_strain_rate_in(axis: Option<Self>, x: DVec2, v: DVec2) -> Real {
+        axis.map_or(0.0, |axis| axis.hoop_strain_rate(x, v))
+    }
+
     /// Plane mass μ = M/(2π r̃) of a ring of mass M at x (= ρA).
     #[inline]
     pub fn plane_mass(&self, ring_mass: Real, x: DVec2) -> Real {

@@ -62,7 +62,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         if n < layout.n_fluid {
             // The fluid, which is nearly every particle, without the images' lookups.
             let rho = state.rho[n];
-            let k_hoop = layout.axis.map_or(0.0, |axis| axis.hoop_strain_rate(state.x[n], state.v[n]));
+            let k_hoop = Axisymmetry::hoop_strain_rate_in(layout.axis, state.x[n], state.v[n]);
             return of_stress(eos.pressure(rho), rho, sums[n].k, k_hoop, state.tau[n]);
         }
         let rho = layout.placed(n, state, eos.rho0).2;
@@ -73,9 +73,11 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
         let k = layout.velocity_gradient(n, sums);
-        let k_hoop = match layout.axis {
-            Some(axis) if source < layout.n_fluid => axis.hoop_strain_rate(state.x[source], state.v[source]),
-            _ => 0.0,
+        // A ghost of a fluid ring takes its source's k_θθ; a dummy or a mirror has none.
+        let k_hoop = if source < layout.n_fluid {
+            Axisymmetry::hoop_strain_rate_in(layout.axis, state.x[source], state.v[source])
+        } else {
+            0.0
         };
         of_stress(p, rho, k, k_hoop, tau)
     };
@@ -92,10 +94,10 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs, |((n0, sigma_rho2), r)| {
             for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
-                let (s, art, _) = stress(n);
-                *sigma_rho2 = s;
+                let (sigma, tensor, _) = stress(n);
+                *sigma_rho2 = sigma;
                 if active {
-                    *r = art;
+                    *r = tensor;
                 }
             }
         });

@@ -8,6 +8,7 @@
 //! stable up to the acoustic time-step limit.
 
 use super::Real;
+use super::axisymmetric::Axisymmetry;
 use super::guard::Flag;
 use super::neighbours::delta;
 use super::params::Params;
@@ -140,7 +141,7 @@ impl FluidState {
             return;
         }
         let Self { x, v, rho, tau, tau_extra, wall_tau, wall_tau_extra, .. } = self;
-        let k_hoop = |i: usize| axis.map_or(0.0, |a| a.hoop_strain_rate(x[i], v[i]));
+        let k_hoop = |i: usize| Axisymmetry::hoop_strain_rate_in(axis, x[i], v[i]);
         let fluid_leaves =
             leaves(rho).zip(tau.chunks_mut(LEAF)).zip(tau_extra.chunks_mut(LEAF)).zip(fluid.chunks(LEAF));
         team.for_each(fluid_leaves, |((((i0, rho), tau), extra), sums)| {
