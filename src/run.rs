@@ -126,7 +126,7 @@ impl Run {
 
 /// The exact or method-of-lines solution of a case's flow and fluid, when it has one.
 pub fn reference_of(case: &Case) -> Option<Reference> {
-    case.flow().reference(case.fluid().density, case.rheology())
+    case.flow().reference(case.fluid().density, case.rheology(), case.walls().slip_length)
 }
 
 /// Runs a case in memory (no files) to its end time, calling `each_step` after every step;

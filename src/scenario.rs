@@ -76,6 +76,7 @@ fn numerics(case: &Case) -> Params {
         axisymmetry: None,
         walls: Vec::new(),
         wall_stress: case.walls().polymer_stress,
+        slip_length: case.walls().slip_length,
         dt: case.dt(),
         skin: 0.1 * Quintic::SUPPORT * case.smoothing_length(),
         guard: guard(case),

@@ -94,6 +94,40 @@ fn newtonian_follows_the_series() {
 }
 
 #[test]
+fn navier_slip_follows_the_line_reference() {
+    // Walls with slip length ℓ = 0.1 L (`walls.slip_length`): the 1-D method of lines with
+    // u_w = ℓ∂u/∂n is the reference (it matches the Robin series, analytical.rs). Criteria:
+    // |u_p2 − u_MOL| ≤ 1 % of U to t = 1 for the Newtonian fluid and 2 % to t = 2 for Oldroyd-B,
+    // and at t = 1 every Newtonian particle within 1 % of the steady centreline speed of the slip
+    // profile (F/2ν)(y(L − y) + ℓL) (the slowest mode has decayed to e^{−7.7}).
+    for (file, end, tolerance) in
+        [("cases/poiseuille_newtonian.toml", 1.0, 0.01), ("cases/poiseuille_oldroyd_b.toml", 2.0, 0.02)]
+    {
+        let c = case(file, &["walls.slip_length=0.1", &format!("time.end={end}")]);
+        let Some(Reference::Line(mut line)) = reference_of(&c) else { panic!("{file}: a line reference") };
+        let u = line.flow.u0();
+        let (samples, solver) = run_centreline(&c, 10);
+        let mut worst: Real = 0.0;
+        for &(t, u_sph) in &samples {
+            line.advance_to(t);
+            worst = worst.max((u_sph - line.u(0.5)).abs() / u);
+        }
+        assert!(worst < tolerance, "{file}: max |u − u_MOL| = {:.3} % of U", 100.0 * worst);
+        if file.contains("newtonian") {
+            let nu = c.physics().eta / c.fluid().density;
+            let steady = |y: Real| 1.0 / (2.0 * nu) * (y * (1.0 - y) + 0.1);
+            let s = &solver.state;
+            let worst = (0..s.len()).map(|i| (s.v[i].x - steady(s.x[i].y)).abs()).fold(0.0, Real::max);
+            assert!(
+                worst < 0.01 * steady(0.5),
+                "max |u − slip profile| = {:.3} % of its centreline",
+                100.0 * worst / steady(0.5)
+            );
+        }
+    }
+}
+
+#[test]
 fn error_converges_at_an_observed_order() {
     // Oldroyd-B to t = 2 in a 0.24-long box (a whole number of spacings for both): the max error
     // against Waters & King falls with r₀ at an observed order p = log₂(e(0.04)/e(0.02)) of at least

@@ -1,6 +1,7 @@
 //! Exact and reference solutions of planar Poiseuille start-up (docs/validation.md, "Reference solutions").
 //!
-//! Channel 0 < y < L, no slip, fluid at rest and stress-free, body force F along x from t = 0.
+//! Channel 0 < y < L, fluid at rest and stress-free, body force F along x from t = 0; no slip, except
+//! for the method of lines, which also takes Navier slip ([`LineReference::with_slip`]).
 
 use crate::models::{Constitutive, ModelFile, Rheology};
 use crate::sph::Real;
@@ -146,14 +147,17 @@ impl LineFlow {
 /// component stay 0; Giesekus and FENE-P carry them). Staggered second-order finite differences
 /// and classical RK4 in time. In a pipe ([`LineReference::pipe`]; y = r from the axis, `span` = R)
 /// the momentum equation is ρu_t = ρF + (1/r)∂_r(r(η u_r + τ_rz)) in finite volumes, with the axis
-/// node's volume the disc r < Δr/2; the third component is τ_θθ (k_θθ = v_r/r = 0).
+/// node's volume the disc r < Δr/2; the third component is τ_θθ (k_θθ = v_r/r = 0). A wall node
+/// takes Navier slip u_w = ℓ ∂u/∂n, with the one-sided second-order ∂u/∂n; ℓ = 0 is u_w = 0.
 #[derive(Clone, Debug)]
 pub struct LineReference {
     pub flow: LineFlow,
     /// A pipe (axis at y = 0, wall at y = span) rather than a channel (walls at both ends).
     pub cylindrical: bool,
+    /// Navier slip length ℓ at the walls [m].
+    pub slip_length: Real,
     cells: usize,
-    /// u at nodes y_j = jΔy, j = 0..=cells (u₀ = u_N = 0).
+    /// u at nodes y_j = jΔy, j = 0..=cells (the wall nodes set by the slip condition).
     u: Vec<Real>,
     /// (τ, τ_extra) at cell centres.
     tau: Vec<(DMat2, Real)>,
@@ -194,6 +198,7 @@ impl LineReference {
         Self {
             flow,
             cylindrical: false,
+            slip_length: 0.0,
             cells,
             u: vec![0.0; cells + 1],
             tau: vec![(DMat2::ZERO, 0.0); cells],
@@ -206,8 +211,30 @@ impl LineReference {
         Self { cylindrical: true, ..Self::new(pipe, cells) }
     }
 
+    /// The same flow with Navier slip of length ℓ at its walls.
+    pub fn with_slip(self, slip_length: Real) -> Self {
+        Self { slip_length, ..self }
+    }
+
     fn dy(&self) -> Real {
         self.flow.span / self.cells as Real
+    }
+
+    /// Sets u at the wall nodes from the interior under Navier slip: u_w = ℓ ∂u/∂n with
+    /// ∂u/∂n = (4u₁ − u₂ − 3u_w)/(2Δy) into the fluid, so u_w = ℓ(4u₁ − u₂)/(2Δy + 3ℓ).
+    fn slip_walls(&self) -> impl Fn(&mut [Real]) + use<> {
+        let (l, dy, cylindrical) = (self.slip_length, self.dy(), self.cylindrical);
+        move |u: &mut [Real]| {
+            if l == 0.0 {
+                return;
+            }
+            let n = u.len() - 1;
+            let wall = |u1: Real, u2: Real| l * (4.0 * u1 - u2) / (2.0 * dy + 3.0 * l);
+            u[n] = wall(u[n - 1], u[n - 2]);
+            if !cylindrical {
+                u[0] = wall(u[1], u[2]);
+            }
+        }
     }
 
     /// A stable step: a fifth of the explicit diffusion limit (at the largest viscosity, η₀ of a
@@ -265,15 +292,23 @@ impl LineReference {
         let axpy_tau = |a: &[(DMat2, Real)], b: &[(DMat2, Real)], s: Real| -> Vec<(DMat2, Real)> {
             a.iter().zip(b).map(|(x, y)| (x.0 + y.0 * s, x.1 + s * y.1)).collect()
         };
+        // A stage's velocities with their wall nodes from the slip condition.
+        let slip_walls = self.slip_walls();
+        let stage = |u: &[Real], du: &[Real], s: Real| {
+            let mut u = axpy(u, du, s);
+            slip_walls(&mut u);
+            u
+        };
         for _ in 0..steps {
             let (u, tau) = (&self.u, &self.tau);
             let (k1u, k1t) = self.rates(u, tau);
-            let (k2u, k2t) = self.rates(&axpy(u, &k1u, dt / 2.0), &axpy_tau(tau, &k1t, dt / 2.0));
-            let (k3u, k3t) = self.rates(&axpy(u, &k2u, dt / 2.0), &axpy_tau(tau, &k2t, dt / 2.0));
-            let (k4u, k4t) = self.rates(&axpy(u, &k3u, dt), &axpy_tau(tau, &k3t, dt));
-            let u_new: Vec<Real> = (0..u.len())
+            let (k2u, k2t) = self.rates(&stage(u, &k1u, dt / 2.0), &axpy_tau(tau, &k1t, dt / 2.0));
+            let (k3u, k3t) = self.rates(&stage(u, &k2u, dt / 2.0), &axpy_tau(tau, &k2t, dt / 2.0));
+            let (k4u, k4t) = self.rates(&stage(u, &k3u, dt), &axpy_tau(tau, &k3t, dt));
+            let mut u_new: Vec<Real> = (0..u.len())
                 .map(|j| u[j] + dt / 6.0 * (k1u[j] + 2.0 * k2u[j] + 2.0 * k3u[j] + k4u[j]))
                 .collect();
+            slip_walls(&mut u_new);
             let tau_new = (0..tau.len())
                 .map(|j| {
                     let d = (k1t[j].0 + k2t[j].0 * 2.0 + k3t[j].0 * 2.0 + k4t[j].0) * (dt / 6.0);
@@ -408,6 +443,90 @@ mod tests {
             let (xy, xx) = line.tau(y);
             assert!((xy / p.steady_tau_xy(y) - 1.0).abs() < 1e-3, "τ_xy at {y}");
             assert!((xx / p.steady_tau_xx(y) - 1.0).abs() < 3e-3, "τ_xx at {y}");
+        }
+    }
+
+    #[test]
+    fn line_reference_with_navier_slip_matches_the_robin_series_and_the_slip_profiles() {
+        // Newtonian start-up between plates with u = ℓ∂u/∂n at y = 0, L (ℓ = 0.1 L): the series
+        // u = u_s(y) − Σ a_n cos(k_n(y − L/2)) e^{−νk_n²t}, with u_s = (F/2ν)(y(L − y) + ℓL), the
+        // symmetric modes' cot(k_nL/2) = ℓk_n and a_n the projections of u_s (Simpson, 4000
+        // intervals). 100 cells: within 2e-4 U₀ at y = L/2 and L/4 from t = 0.05 to 1.
+        let c = seed_channel(&seed_model(Constitutive::Newtonian, &[]));
+        let (l, slip, nu) = (1.0, 0.1, c.eta() / c.density);
+        let steady = |y: Real| c.body_force / (2.0 * nu) * (y * (l - y) + slip * l);
+        let root = |n: usize| {
+            // cot x = (2ℓ/L) x on (nπ, nπ + π/2), by bisection.
+            let g = |x: Real| x.cos() - 2.0 * slip / l * x * x.sin();
+            let (mut a, mut b) = (n as Real * PI + 1e-12, n as Real * PI + 0.5 * PI);
+            for _ in 0..200 {
+                let m = 0.5 * (a + b);
+                if g(a) * g(m) <= 0.0 { b = m } else { a = m }
+            }
+            2.0 * (0.5 * (a + b)) / l
+        };
+        let simpson = |f: &dyn Fn(Real) -> Real| {
+            let n = 4000;
+            let h = l / n as Real;
+            (0..=n)
+                .map(|i| {
+                    f(i as Real * h)
+                        * if i == 0 || i == n {
+                            1.0
+                        } else if i % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        }
+                })
+                .sum::<Real>()
+                * h
+                / 3.0
+        };
+        let modes: Vec<(Real, Real)> = (0..200)
+            .map(|n| {
+                let k = root(n);
+                let phi = move |y: Real| (k * (y - 0.5 * l)).cos();
+                (k, simpson(&|y| steady(y) * phi(y)) / simpson(&|y| phi(y) * phi(y)))
+            })
+            .collect();
+        let series = |y: Real, t: Real| {
+            steady(y)
+                - modes
+                    .iter()
+                    .map(|&(k, a)| a * (k * (y - 0.5 * l)).cos() * (-nu * k * k * t).exp())
+                    .sum::<Real>()
+        };
+        assert!(series(0.5, 0.0).abs() < 1e-3 * c.u0(), "the series starts at rest: {}", series(0.5, 0.0));
+        let mut line = LineReference::new(c, 100).with_slip(slip);
+        for t in [0.05, 0.1, 0.2, 0.5, 1.0] {
+            line.advance_to(t);
+            for y in [0.25, 0.5] {
+                let err = (line.u(y) - series(y, t)).abs() / c.u0();
+                assert!(err < 2e-4, "t = {t}, y = {y}: error {err} U₀");
+            }
+        }
+        // Steady Oldroyd-B flow is the Newtonian one at η = η_s + η_p: the slip profiles
+        // (F/2ν)(y(L − y) + ℓL) in the channel and (F/4ν)(R² − r² + 2ℓR) in the pipe, to 1e-4 U₀ at t = 20.
+        let ob = seed_channel(&seed_model(Constitutive::OldroydB, &[]));
+        let mut line = LineReference::new(ob, 100).with_slip(slip);
+        line.advance_to(20.0);
+        let nu = ob.eta() / ob.density;
+        for y in [0.0, 0.1, 0.25, 0.5] {
+            let want = ob.body_force / (2.0 * nu) * (y * (l - y) + slip * l);
+            assert!(
+                (line.u(y) - want).abs() < 1e-4 * ob.u0(),
+                "channel y = {y}: {} against {want}",
+                line.u(y)
+            );
+        }
+        let pipe = seed_pipe(&seed_model(Constitutive::OldroydB, &[]));
+        let mut line = LineReference::pipe(pipe, 100).with_slip(slip);
+        line.advance_to(20.0);
+        let nu = pipe.eta() / pipe.density;
+        for r in [0.0, 0.5, 0.9, 1.0] {
+            let want = pipe.body_force / (4.0 * nu) * (1.0 - r * r + 2.0 * slip);
+            assert!((line.u(r) - want).abs() < 1e-4 * want, "pipe r = {r}: {} against {want}", line.u(r));
         }
     }
 

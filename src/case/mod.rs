@@ -346,6 +346,7 @@ impl Case {
             ));
         }
         self.artificial_stress.validate()?;
+        self.walls.validate()?;
         self.time.validate()?;
         self.output.validate()?;
         self.guard.validate()?;

@@ -84,6 +84,10 @@ pub struct ArtificialStressSpec {
 pub struct Walls {
     #[serde(default = "default_wall_stress")]
     pub polymer_stress: WallStress,
+    /// Navier slip length ℓ of every wall [m]: the fluid's tangential velocity relative to the wall
+    /// extrapolates to zero a distance ℓ behind it. 0 (the default) is no slip.
+    #[serde(default)]
+    pub slip_length: Real,
 }
 
 fn default_wall_stress() -> WallStress {
@@ -92,7 +96,13 @@ fn default_wall_stress() -> WallStress {
 
 impl Default for Walls {
     fn default() -> Self {
-        Self { polymer_stress: default_wall_stress() }
+        Self { polymer_stress: default_wall_stress(), slip_length: 0.0 }
+    }
+}
+
+impl Walls {
+    pub(super) fn validate(&self) -> Result<(), CaseError> {
+        non_negative("walls.slip_length", self.slip_length, "must be ≥ 0 [m] (0: no slip)")
     }
 }
 

@@ -49,9 +49,10 @@ pub trait Flow: std::fmt::Debug + Send + Sync + Any {
     /// The initial particles and the boundaries at spacing r₀ and density ρ₀.
     fn setup(&self, spacing: Real, density: Real) -> Setup;
 
-    /// The exact or reference solution a run of this flow is compared with, if there is one.
-    fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
-        let _ = (density, rheology);
+    /// The exact or reference solution a run of this flow is compared with, if there is one, for
+    /// walls with Navier slip length `slip_length` [m] (0: no slip).
+    fn reference(&self, density: Real, rheology: Rheology, slip_length: Real) -> Option<Reference> {
+        let _ = (density, rheology, slip_length);
         None
     }
 

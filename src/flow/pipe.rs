@@ -95,15 +95,16 @@ impl Flow for Pipe {
     }
 
     /// The Bessel-mode sum of Waters & King's pipe case (Oldroyd-B, Newtonian); no exact transient
-    /// exists for the other models in a pipe: the cylindrical method of lines.
-    fn reference(&self, density: Real, rheology: Rheology) -> Option<Reference> {
+    /// exists for the other models in a pipe, nor for a wall with slip: the cylindrical method of lines.
+    fn reference(&self, density: Real, rheology: Rheology, slip_length: Real) -> Option<Reference> {
         Some(match rheology.model() {
-            Constitutive::Newtonian | Constitutive::OldroydB => {
+            Constitutive::Newtonian | Constitutive::OldroydB if slip_length == 0.0 => {
                 Reference::Pipe(Box::new(Exact::new(self.radius, self.body_force, density, rheology)))
             }
             _ => {
                 let pipe = LineFlow { span: self.radius, body_force: self.body_force, density, rheology };
-                Reference::Line(Box::new(LineReference::pipe(pipe, LineReference::cells(&rheology))))
+                let line = LineReference::pipe(pipe, LineReference::cells(&rheology)).with_slip(slip_length);
+                Reference::Line(Box::new(line))
             }
         })
     }

@@ -6,7 +6,7 @@ use super::Real;
 use super::artificial_stress::PairFactor;
 use super::axisymmetric::Axisymmetry;
 use super::equations;
-use super::layout::{Layout, Origin};
+use super::layout::Origin;
 use super::params::{Params, WallStress};
 use super::scratch::{LEAF, PairKernel, PairSums, Scratch, leaves};
 use super::state::FluidState;
@@ -81,8 +81,11 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
             }
         };
         let tau = layout.reflected(ghost, tau, Axisymmetry::reflect_tensor);
-        let k =
-            layout.reflected(ghost, Layout::gradient_at(origin, source, sums), Axisymmetry::reflect_tensor);
+        let k = layout.reflected(
+            ghost,
+            layout.gradient_at(origin, source, sums, state),
+            Axisymmetry::reflect_tensor,
+        );
         of_stress(p, rho, k, k_hoop, tau)
     };
     if params.axisymmetry.is_some() {

@@ -6,6 +6,7 @@
 
 use super::Real;
 use super::axisymmetric::Axisymmetry;
+use super::neighbours::delta;
 use super::params::Params;
 use super::scratch::{Images, LEAF, PairSums, Scratch, leaves};
 use super::state::FluidState;
@@ -99,6 +100,8 @@ pub(super) struct Layout<'a> {
     first_mirror: usize,
     first_ghost: usize,
     pub axis: Option<Axisymmetry>,
+    /// The walls' Navier slip length ℓ [m].
+    slip: Real,
 }
 
 impl<'a> Layout<'a> {
@@ -117,6 +120,7 @@ impl<'a> Layout<'a> {
             first_mirror,
             first_ghost: first_mirror + mirror_of.len(),
             axis: params.axisymmetry,
+            slip: params.slip_length,
         }
     }
 
@@ -158,8 +162,9 @@ impl<'a> Layout<'a> {
         Origin::Mirror(i, &self.walls[w])
     }
 
-    /// Position and velocity of particle n: the fluid's, a dummy's (at rest with its wall), a
-    /// mirror's (§3.1: mirrored position, v_m = 2v_o − v_i), or the reflection of a ghost's source.
+    /// Position and velocity of particle n: the fluid's, a dummy's (at rest with its wall; with slip,
+    /// [`slip_dummies`] then moves it), a mirror's (§3.1: mirrored position, v_m = 2v_o − v_i
+    /// without slip, [`Wall::mirror_velocity`]), or the reflection of a ghost's source.
     pub fn motion(&self, n: usize, state: &FluidState) -> (DVec2, DVec2) {
         let (x, v, _) = self.placed(n, state, 0.0);
         (x, v)
@@ -175,9 +180,11 @@ impl<'a> Layout<'a> {
         let (x, v, rho) = match self.origin(source) {
             Origin::Fluid(i) => (state.x[i], state.v[i], state.rho[i]),
             Origin::Wall(wall, k) => (wall.particles[k], wall.velocity, rho0),
-            Origin::Mirror(i, wall) => {
-                (wall.reflect(state.x[i]), wall.mirror_velocity(state.v[i]), state.rho[i])
-            }
+            Origin::Mirror(i, wall) => (
+                wall.reflect(state.x[i]),
+                wall.mirror_velocity(self.slip, state.x[i], state.v[i]),
+                state.rho[i],
+            ),
         };
         (self.reflected(ghost, x, Axisymmetry::reflect), self.reflected(ghost, v, Axisymmetry::reflect), rho)
     }
@@ -193,10 +200,10 @@ impl<'a> Layout<'a> {
 
     /// Velocity gradient k of `source` (not an axis ghost: reflect it for one) from its origin: a
     /// fluid particle's or a dummy's own pair sums; a mirror takes the reflected gradient of its
-    /// source, k_m = −k_i R.
-    pub fn gradient_at(origin: Origin, source: usize, sums: &[PairSums]) -> DMat2 {
+    /// source ([`Wall::mirror_gradient`]; k_m = −k_i R without slip).
+    pub fn gradient_at(&self, origin: Origin, source: usize, sums: &[PairSums], state: &FluidState) -> DMat2 {
         match origin {
-            Origin::Mirror(i, _) => Wall::mirror_gradient(sums[i].k),
+            Origin::Mirror(i, wall) => wall.mirror_gradient(self.slip, state.x[i], state.v[i], sums[i].k),
             _ => sums[source].k,
         }
     }
@@ -270,4 +277,41 @@ pub(super) fn assemble(team: &Team, params: &Params, mass: Real, state: &FluidSt
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
     s.inv_w_spacing.resize(if axis.is_some() { n } else { 0 }, 0.0);
+}
+
+/// Navier slip (ℓ > 0): every wall dummy moves along its wall at the Shepard average, over its fluid
+/// neighbours and their axis ghosts, of the velocity each implies on the wall line
+/// ([`Wall::slip_velocity`]): v_w = Σ_j A_j W_wj v_s,j / Σ_j A_j W_wj with the areas A_j of the
+/// kinematics pass (a dummy out of the fluid's reach stays at rest with its wall); the dummies'
+/// axis ghosts follow. Reads the neighbour lists of the current positions.
+pub(super) fn slip_dummies(team: &Team, params: &Params, s: &mut Scratch) {
+    let layout = s.images.layout(params, s.n_fluid);
+    let (neighbours, x, v, volume) = (&s.neighbours, &s.x, &s.v, &s.volume);
+    let (kernel, periodic, slip) = (params.kernel, params.periodic, params.slip_length);
+    let mut moved = vec![DVec2::ZERO; s.n_wall];
+    team.for_each(leaves(&mut moved), |(k0, moved)| {
+        for (n, moved) in (layout.n_fluid + k0..).zip(moved) {
+            let Origin::Wall(wall, _) = layout.origin(n) else { continue };
+            let (mut den, mut sum) = (0.0, DVec2::ZERO);
+            for &j in neighbours.of(n) {
+                let j = j as usize;
+                if layout.source(j).0 < layout.n_fluid {
+                    let weight = volume[j] * kernel.w(delta(periodic, x[n], x[j]).length());
+                    den += weight;
+                    sum += wall.slip_velocity(slip, x[j], v[j]) * weight;
+                }
+            }
+            *moved = if den > 0.0 { sum / den } else { wall.velocity };
+        }
+    });
+    let dummies = s.n_fluid..s.n_fluid + s.n_wall;
+    s.v[dummies.clone()].copy_from_slice(&moved);
+    if let Some(axis) = params.axisymmetry {
+        let first_ghost = s.x.len() - s.images.ghost_of.len();
+        for (g, &source) in s.images.ghost_of.iter().enumerate() {
+            if dummies.contains(&source) {
+                s.v[first_ghost + g] = axis.reflect(s.v[source]);
+            }
+        }
+    }
 }

@@ -32,6 +32,8 @@ pub struct Params {
     pub walls: Vec<Wall>,
     /// How the wall dummies get their polymer stress.
     pub wall_stress: WallStress,
+    /// Navier slip length ℓ of every wall [m] (0: no slip; see [`Wall::mirror_velocity`]).
+    pub slip_length: Real,
     /// Time step [s].
     pub dt: Real,
     /// Extra neighbour-search radius beyond the support 3h [m]: lists are rebuilt only when a

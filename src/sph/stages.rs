@@ -88,12 +88,15 @@ impl Step<'_> {
         moved >= 0.5 * self.params.skin
     }
 
-    /// The rates at the current positions: images and neighbours (renewed when `rebuild`),
-    /// kinematics, then — with a time step — ρ and τ advanced over it, then the stresses.
+    /// The rates at the current positions: images and neighbours (renewed when `rebuild`), the
+    /// wall dummies' slip velocity (Navier slip only), kinematics, then — with a time step — ρ and τ advanced over it, then the stresses.
     pub fn rates(&mut self, rebuild: bool, material_dt: Option<Real>) {
         self.place_images(rebuild);
         if rebuild {
             self.rebuild_neighbours();
+        }
+        if self.params.slip_length > 0.0 {
+            self.timed(Stage::Ghosts, |s| layout::slip_dummies(s.team, s.params, s.scratch));
         }
         self.timed(Stage::Kinematics, |s| kinematics::kinematics(s.team, s.params, s.mass, s.scratch));
         if let Some(dt) = material_dt {

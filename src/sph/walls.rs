@@ -43,21 +43,45 @@ impl Wall {
         (d > 0.0 && d < reach && self.covers(x.x)).then(|| self.reflect(x))
     }
 
-    /// Mirror velocity v_m = 2v_o − v_i.
-    pub fn mirror_velocity(&self, v_i: DVec2) -> DVec2 {
-        2.0 * self.velocity - v_i
+    /// Mirror velocity of fluid particle i at x_i with v_i, under Navier slip with length ℓ (0: no
+    /// slip): relative to the wall, u = v_i − v_o, the normal part reflected and the tangential part
+    /// scaled by s = (ℓ − d)/(ℓ + d), d the source's distance from the wall, so that the tangential
+    /// profile runs on linearly through zero at ℓ behind the wall. v_m = v_o + (s u_x, −u_y); at
+    /// ℓ = 0, §3.1's v_m = 2v_o − v_i.
+    pub fn mirror_velocity(&self, slip: Real, x_i: DVec2, v_i: DVec2) -> DVec2 {
+        let u = v_i - self.velocity;
+        self.velocity + DVec2::new(slip_factor(slip, self.distance(x_i)) * u.x, -u.y)
     }
 
-    /// Velocity gradient of the mirrored field v_m(x) = 2v_o − v(Rx), R = diag(1, −1):
-    /// k_m = −k R, i.e. the x-column changes sign and the y-column keeps it.
-    pub fn mirror_gradient(k_i: DMat2) -> DMat2 {
-        DMat2::from_cols(-k_i.x_axis, k_i.y_axis)
+    /// Velocity gradient k_m = ∂v_m/∂x of the mirrored field at the mirror of x_i, from the
+    /// source's gradient k_i: with η = d the distance from the wall, v_m,x(−η) = s(η) u_x(η) and
+    /// v_m,y(−η) = −u_y(η), so ∂v_m,x/∂x = s k_xx, ∂v_m,y/∂x = −k_yx, ∂v_m,y/∂y = k_yy and
+    /// ∂v_m,x/∂y = side·2ℓu_x/(ℓ + d)² − s k_xy (the change of s across the wall). At ℓ = 0,
+    /// k_m = −k_i R with R = diag(1, −1).
+    pub fn mirror_gradient(&self, slip: Real, x_i: DVec2, v_i: DVec2, k_i: DMat2) -> DMat2 {
+        let d = self.distance(x_i);
+        let s = slip_factor(slip, d);
+        let u_x = v_i.x - self.velocity.x;
+        let shear = self.side * 2.0 * slip * u_x / ((slip + d) * (slip + d)) - s * k_i.y_axis.x;
+        DMat2::from_cols(DVec2::new(s * k_i.x_axis.x, -k_i.x_axis.y), DVec2::new(shear, k_i.y_axis.y))
+    }
+
+    /// The velocity on the wall line that fluid at x with velocity v implies under Navier slip: the
+    /// tangential profile through zero at ℓ behind the wall, v_o + (ℓ/(ℓ + d)) u_x along the wall.
+    pub fn slip_velocity(&self, slip: Real, x: DVec2, v: DVec2) -> DVec2 {
+        let d = self.distance(x).max(0.0);
+        self.velocity + DVec2::new(slip / (slip + d) * (v.x - self.velocity.x), 0.0)
     }
 
     /// The wall-normal normal stress is set to zero on the dummy particles (§3.1): τ_yy = 0.
     pub fn without_normal_stress(tau: DMat2) -> DMat2 {
         DMat2::from_cols(tau.x_axis, DVec2::new(tau.y_axis.x, 0.0))
     }
+}
+
+/// s = (ℓ − d)/(ℓ + d): the mirror's share of its source's tangential velocity (−1 without slip).
+fn slip_factor(slip: Real, d: Real) -> Real {
+    (slip - d) / (slip + d)
 }
 
 /// Dummy-particle positions x = x₀ + (i + ½)r₀ along a wall, for i with x in [x_min, x_max].
@@ -71,12 +95,61 @@ pub fn wall_row(y: Real, x_min: Real, x_max: Real, spacing: Real, offset: Real) 
 mod tests {
     use super::*;
 
+    fn plate(y: Real, side: Real) -> Wall {
+        Wall { y, side, x_range: None, velocity: DVec2::new(0.05, 0.0), particles: vec![] }
+    }
+
     #[test]
-    fn mirror_gradient_matches_the_mirrored_linear_field() {
+    fn mirror_gradient_without_slip_is_minus_k_r() {
         // v(x) = A x; v_m(x) = 2v_o − A R x, so ∂v_m/∂x = −A R.
         let a = DMat2::from_cols_array(&[0.3, -0.2, 1.1, 0.4]);
         let r = DMat2::from_diagonal(DVec2::new(1.0, -1.0));
-        assert_eq!(Wall::mirror_gradient(a), -a * r);
+        let (x, v) = (DVec2::new(0.1, 0.2), DVec2::new(0.3, -0.1));
+        assert_eq!(plate(0.0, 1.0).mirror_gradient(0.0, x, v, a), -a * r);
+    }
+
+    #[test]
+    fn mirror_gradient_is_the_derivative_of_the_mirrored_field() {
+        // v(x) = v₀ + A (x − x₀) near a source at x₀; the mirror field at Rx is mirror_velocity(x, v(x)).
+        // Its derivative by central differences, against mirror_gradient, for slip and no slip on
+        // walls with the fluid above and below.
+        let a = DMat2::from_cols_array(&[0.3, -0.2, 1.1, 0.4]);
+        let (v0, e) = (DVec2::new(0.7, -0.2), 1e-6);
+        for (wall, x0) in
+            [(plate(0.0, 1.0), DVec2::new(0.1, 0.03)), (plate(1.0, -1.0), DVec2::new(0.4, 0.96))]
+        {
+            for slip in [0.0, 0.01, 0.1] {
+                let field = |x: DVec2| v0 + a * (x - x0);
+                let mirrored = |xm: DVec2| {
+                    let x = wall.reflect(xm);
+                    wall.mirror_velocity(slip, x, field(x))
+                };
+                let xm = wall.reflect(x0);
+                let column = |dir: DVec2| (mirrored(xm + dir * e) - mirrored(xm - dir * e)) / (2.0 * e);
+                let numeric = DMat2::from_cols(column(DVec2::X), column(DVec2::Y));
+                let k = wall.mirror_gradient(slip, x0, v0, a);
+                let e = (k - numeric).abs();
+                assert!(e.x_axis.max(e.y_axis).max_element() < 1e-8, "ℓ = {slip}: {k} vs {numeric}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_linear_slip_profile_continues_through_the_mirrors_and_onto_the_wall() {
+        // u_x = γ̇ (d + ℓ) in the fluid at distance d: the mirror at −d has γ̇(ℓ − d), and the
+        // wall line γ̇ℓ, from any source distance.
+        let (gamma, slip) = (3.0, 0.02);
+        for wall in [plate(0.0, 1.0), plate(1.0, -1.0)] {
+            for d in [0.001, 0.01, 0.05] {
+                let x = DVec2::new(0.2, wall.y + wall.side * d);
+                let v = wall.velocity + DVec2::new(gamma * (d + slip), 0.4);
+                let vm = wall.mirror_velocity(slip, x, v);
+                assert!((vm.x - wall.velocity.x - gamma * (slip - d)).abs() < 1e-12);
+                assert_eq!(vm.y, -0.4);
+                let vw = wall.slip_velocity(slip, x, v);
+                assert!((vw - wall.velocity - DVec2::new(gamma * slip, 0.0)).length() < 1e-12);
+            }
+        }
     }
 
     #[test]
@@ -87,7 +160,10 @@ mod tests {
         assert_eq!(wall.mirror_position(DVec2::new(0.5, 0.4), 0.3), None);
         assert_eq!(wall.mirror_position(DVec2::new(1.5, 0.2), 0.3), None);
         assert_eq!(wall.mirror_position(DVec2::new(0.5, -0.1), 0.3), None);
-        assert_eq!(wall.mirror_velocity(DVec2::new(1.0, -2.0)), DVec2::new(-1.0, 2.0));
+        assert_eq!(
+            wall.mirror_velocity(0.0, DVec2::new(0.5, 0.2), DVec2::new(1.0, -2.0)),
+            DVec2::new(-1.0, 2.0)
+        );
     }
 
     #[test]
