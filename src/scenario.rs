@@ -77,6 +77,7 @@ fn numerics(case: &Case) -> Params {
         walls: Vec::new(),
         wall_stress: case.walls().polymer_stress,
         slip_length: case.walls().slip_length,
+        wall_repulsion: case.walls().repulsion * r0,
         dt: case.dt(),
         skin: 0.1 * Quintic::SUPPORT * case.smoothing_length(),
         guard: guard(case),

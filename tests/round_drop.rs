@@ -120,3 +120,18 @@ fn the_local_pairing_and_foot_probes_of_a_spreading_drop() {
     let (foot, body) = (row.get("contact_width").unwrap(), row.get("body_width").unwrap());
     assert!(foot > 0.02 && foot <= body, "foot {foot} m, body {body} m");
 }
+
+#[test]
+fn without_artificial_viscosity_no_particle_passes_through_the_plate() {
+    // r₀ = 4e-4 m and α = 0, with either pair weight: with `walls.repulsion=0` a particle under
+    // tension is pulled through the plate (the guard stopped the run at t = 0.0424 s with the seed
+    // weight and 0.0327 s with the excess weight); with the shipped repulsion the drop reaches
+    // t = 0.05 s, 1.2 D/V after contact, with every particle above the plate.
+    for weight in ["seed", "excess"] {
+        let weight = format!("artificial_stress.pair_weight={weight}");
+        let sets = ["discretisation.spacing=4e-4", "fluid.artificial_viscosity=0", &weight, "time.end=0.05"];
+        let solver = simulate(&case(&sets), |_| {}).unwrap_or_else(|d| panic!("{weight}: {d}"));
+        let y_min = solver.state.x.iter().fold(Real::INFINITY, |y, x| y.min(x.y));
+        assert!(y_min > 0.0, "{weight}: lowest particle at y = {y_min} m");
+    }
+}

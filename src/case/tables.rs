@@ -88,6 +88,14 @@ pub struct Walls {
     /// extrapolates to zero a distance ℓ behind it. 0 (the default) is no slip.
     #[serde(default)]
     pub slip_length: Real,
+    /// Reach of the walls' repulsion in units of r₀ (0: none): fluid closer than this to a wall is
+    /// pushed back into the fluid (docs/method.md).
+    #[serde(default = "default_repulsion")]
+    pub repulsion: Real,
+}
+
+fn default_repulsion() -> Real {
+    0.25
 }
 
 fn default_wall_stress() -> WallStress {
@@ -96,13 +104,21 @@ fn default_wall_stress() -> WallStress {
 
 impl Default for Walls {
     fn default() -> Self {
-        Self { polymer_stress: default_wall_stress(), slip_length: 0.0 }
+        Self { polymer_stress: default_wall_stress(), slip_length: 0.0, repulsion: default_repulsion() }
     }
 }
 
 impl Walls {
     pub(super) fn validate(&self) -> Result<(), CaseError> {
-        non_negative("walls.slip_length", self.slip_length, "must be ≥ 0 [m] (0: no slip)")
+        non_negative("walls.slip_length", self.slip_length, "must be ≥ 0 [m] (0: no slip)")?;
+        if !(0.0..=0.5).contains(&self.repulsion) {
+            return Err(invalid(
+                "walls.repulsion",
+                self.repulsion,
+                "must lie in [0, 0.5] (units of r₀; 0: none)",
+            ));
+        }
+        Ok(())
     }
 }
 

@@ -136,7 +136,7 @@ fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &Pa
 }
 
 /// S10: Dv_i/Dt = Σ_j m_j (σ_i/ρ_i² + σ_j/ρ_j² + (R_i + R_j) F_ij) · ∇_i W_ij + F of fluid particle
-/// i, with the artificial viscosity's sum from the kinematics pass.
+/// i, with the artificial viscosity's sum from the kinematics pass and the walls' repulsion.
 pub(super) fn acceleration<'a>(
     params: &'a Params,
     mass: Real,
@@ -146,16 +146,25 @@ pub(super) fn acceleration<'a>(
     let pair_factor = art
         .is_active()
         .then(|| PairFactor::new(params.pair_weight, params.kernel.w(params.spacing), art.coefficient()));
-    move |i| match params.axisymmetry {
-        Some(axis) => {
-            momentum_of::<true>(i, s, pair_factor, Some(axis))
-                + s.sums[i].viscous
-                + s.hoop_force[i]
-                + params.body_force
-        }
-        None => {
-            (momentum_of::<false>(i, s, pair_factor, None) + s.sums[i].viscous) * mass + params.body_force
-        }
+    // The walls' repulsion D = (c/10)², the square of the largest speed the sound speed is set for.
+    let (reach, strength) = (params.wall_repulsion, 0.01 * params.eos.c * params.eos.c);
+    let repelled = move |i: usize, a: DVec2| {
+        let pushes = params.walls.iter().filter_map(|w| w.repulsion(s.x[i], reach, strength));
+        pushes.fold(a, |a, push| a + push)
+    };
+    move |i| {
+        let a = match params.axisymmetry {
+            Some(axis) => {
+                momentum_of::<true>(i, s, pair_factor, Some(axis))
+                    + s.sums[i].viscous
+                    + s.hoop_force[i]
+                    + params.body_force
+            }
+            None => {
+                (momentum_of::<false>(i, s, pair_factor, None) + s.sums[i].viscous) * mass + params.body_force
+            }
+        };
+        if reach > 0.0 { repelled(i, a) } else { a }
     }
 }
 

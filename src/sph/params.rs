@@ -34,6 +34,8 @@ pub struct Params {
     pub wall_stress: WallStress,
     /// Navier slip length ℓ of every wall [m] (0: no slip; see [`Wall::mirror_velocity`]).
     pub slip_length: Real,
+    /// Reach d_c of the walls' repulsion [m] (0: none; see [`Wall::repulsion`]).
+    pub wall_repulsion: Real,
     /// Time step [s].
     pub dt: Real,
     /// Extra neighbour-search radius beyond the support 3h [m]: lists are rebuilt only when a

@@ -73,6 +73,21 @@ impl Wall {
         self.velocity + DVec2::new(slip / (slip + d) * (v.x - self.velocity.x), 0.0)
     }
 
+    /// The wall's repulsion on fluid at x (not in the seed): along the wall normal, for a particle
+    /// closer than `reach` d_c to the wall line, a = D[(d_c/d)⁴ − (d_c/d)²]/d (the form of Monaghan
+    /// & Kos 1999, p₁ = 4, p₂ = 2), zero at d_c and beyond; `None` there. It acts where the mirrors,
+    /// whose pull under tension grows as a particle nears the wall, have let it come too close.
+    pub fn repulsion(&self, x: DVec2, reach: Real, strength: Real) -> Option<DVec2> {
+        let d = self.distance(x);
+        if d >= reach || !self.covers(x.x) {
+            return None;
+        }
+        // A particle on or past the wall line is pushed back as one at 10⁻³ d_c.
+        let d = d.max(1e-3 * reach);
+        let q = reach / d;
+        Some(DVec2::new(0.0, self.side) * (strength * (q.powi(4) - q * q) / d))
+    }
+
     /// The wall-normal normal stress is set to zero on the dummy particles (§3.1): τ_yy = 0.
     pub fn without_normal_stress(tau: DMat2) -> DMat2 {
         DMat2::from_cols(tau.x_axis, DVec2::new(tau.y_axis.x, 0.0))
@@ -150,6 +165,30 @@ mod tests {
                 assert!((vw - wall.velocity - DVec2::new(gamma * slip, 0.0)).length() < 1e-12);
             }
         }
+    }
+
+    #[test]
+    fn the_repulsion_pushes_into_the_fluid_only_within_its_reach_and_grows_towards_the_wall() {
+        let (reach, strength) = (0.1, 2.0);
+        for wall in [plate(0.0, 1.0), plate(1.0, -1.0)] {
+            let at = |d: Real| wall.repulsion(DVec2::new(0.3, wall.y + wall.side * d), reach, strength);
+            assert_eq!(at(reach), None);
+            assert_eq!(at(0.5), None);
+            // Continuous at d_c: the push just inside it is small.
+            assert!(at(reach * (1.0 - 1e-9)).unwrap().length() < 1e-6);
+            let mut last = 0.0;
+            for d in [0.09, 0.07, 0.05, 0.03, 0.01, 1e-3] {
+                let a = at(d).unwrap();
+                assert_eq!(a.x, 0.0);
+                assert!(a.y * wall.side > last, "d = {d}: {a}");
+                last = a.y * wall.side;
+            }
+            // On and past the wall line: the push at 10⁻³ d_c.
+            assert_eq!(at(0.0), at(-0.01));
+            assert!(at(0.0).unwrap().y * wall.side > last);
+        }
+        let short = Wall { x_range: Some((0.0, 0.2)), ..plate(0.0, 1.0) };
+        assert_eq!(short.repulsion(DVec2::new(0.3, 0.01), reach, strength), None);
     }
 
     #[test]
