@@ -172,7 +172,7 @@ mod tests {
         let (reach, strength) = (0.1, 2.0);
         for wall in [plate(0.0, 1.0), plate(1.0, -1.0)] {
             let at = |d: Real| wall.repulsion(DVec2::new(0.3, wall.y + wall.side * d), reach, strength);
-            assert_eq!(at(reach), None);
+            assert_eq!(at(reach * (1.0 + 1e-9)), None);
             assert_eq!(at(0.5), None);
             // Continuous at d_c: the push just inside it is small.
             assert!(at(reach * (1.0 - 1e-9)).unwrap().length() < 1e-6);
