@@ -61,7 +61,7 @@ fn each_slider_reaches_the_solver() {
     let (app, commands) = explorer();
     let mut h = harness(app);
     h.run();
-    for (label, value) in [("ε", 0.5), ("We", 2.0), ("β", 0.3), ("Re", 10.0)] {
+    for (label, value) in [("ε", 0.5), ("We", 2.0), ("β", 0.3), ("Re", 10.0), ("wall slip ℓ/L", 0.05)] {
         h.get_by_role_and_label(Role::Slider, label).set_value_accesskit(value);
         h.run();
         let sent: Vec<Command> = commands.try_iter().collect();
@@ -72,7 +72,9 @@ fn each_slider_reaches_the_solver() {
             "ε" => m.model.epsilon.unwrap(),
             "We" => m.model.we.unwrap(),
             "β" => m.model.beta.unwrap(),
-            _ => m.model.re,
+            "Re" => m.model.re,
+            // ℓ in units of the drop's diameter D = 0.02 m.
+            _ => m.slip_length / 0.02,
         };
         assert!((got - value).abs() < 1e-9, "{label}: solver got {got}, slider set {value}");
     }

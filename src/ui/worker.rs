@@ -15,17 +15,24 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::time::{Duration, Instant};
 
-/// The rheology and artificial stress a user can change while a run goes on: the `[model]` table
-/// (the model and every key the explorer's sliders set) and the artificial stress.
+/// The rheology, artificial stress and wall slip a user can change while a run goes on: the
+/// `[model]` table (the model and every key the explorer's sliders set), the artificial stress
+/// and `walls.slip_length`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelChange {
     pub model: ModelFile,
     pub artificial_stress: ArtificialStressSpec,
+    /// The walls' Navier slip length ℓ [m].
+    pub slip_length: Real,
 }
 
 impl ModelChange {
     pub fn of(case: &Case) -> Self {
-        Self { model: case.model().clone(), artificial_stress: case.artificial_stress().clone() }
+        Self {
+            model: case.model().clone(),
+            artificial_stress: case.artificial_stress().clone(),
+            slip_length: case.walls().slip_length,
+        }
     }
 
     /// The case with this change applied, validated.
@@ -42,6 +49,7 @@ impl ModelChange {
                 format!("artificial_stress.form={}", a.form),
                 format!("artificial_stress.coefficient={}", a.coefficient),
                 format!("artificial_stress.pair_weight={}", a.pair_weight),
+                format!("walls.slip_length={}", self.slip_length),
             ])
             .collect();
         case.with_overrides(&sets)

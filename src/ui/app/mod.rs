@@ -139,7 +139,9 @@ fn fitted_view(s: &Snapshot, case: &Case) -> (DVec2, DVec2) {
 fn label_of(case: &Case) -> String {
     let m = &case.model();
     let own: String = m.parameters().iter().map(|(symbol, v)| format!(" {symbol}={v}")).collect();
-    format!("{}{own} Re={} r₀={}", m.constitutive, m.re, case.discretisation().spacing)
+    let slip = case.walls().slip_length;
+    let slip = if slip > 0.0 { format!(" ℓ={slip:.3e}") } else { String::new() };
+    format!("{}{own} Re={} r₀={}{slip}", m.constitutive, m.re, case.discretisation().spacing)
 }
 
 impl Explorer {

@@ -1,11 +1,13 @@
-//! The rheology controls: the model, its parameters, the artificial stress, the derived values.
+//! The rheology controls: the model, its parameters, the artificial stress, the wall slip, the
+//! derived values.
 
 use super::Explorer;
 use crate::case::{ArtificialStressForm, Constitutive, PairWeight};
 use crate::ui::worker::Command;
 
 impl Explorer {
-    /// The model, its parameters and the artificial stress; a change applies to the running simulation.
+    /// The model, its parameters, the artificial stress and the wall slip; a change applies to the
+    /// running simulation.
     pub(super) fn rheology_ui(&mut self, ui: &mut egui::Ui) {
         ui.heading("Rheology");
         let mut m = self.controls.model.clone();
@@ -77,6 +79,18 @@ impl Explorer {
             .on_hover_text(
                 "excess: only pairs closer than r₀ are pushed apart. seed: every pair, min(f, 1)⁴",
             );
+        // The slip length in units of the flow's length scale L (D for a drop).
+        let length = self.case.as_deref().map_or(1.0, |c| c.physics().length_scale);
+        let mut slip = m.slip_length / length;
+        let response = ui.add(egui::Slider::new(&mut slip, 0.0..=0.2).text("wall slip ℓ/L"));
+        if response.on_hover_text(format!(
+            "Navier slip length ℓ = {:.3e} m: along a wall the fluid's velocity runs on to zero ℓ behind it \
+             (0: no slip), with L = {length:.4} m",
+            m.slip_length
+        )).changed()
+        {
+            m.slip_length = slip * length;
+        }
         if m != self.controls.model {
             self.controls.model = m.clone();
             self.send(Command::SetModel(m));
