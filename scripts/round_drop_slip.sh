@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The round drop's events against resolution, with and without a slip length on the plate: each
+# model (Oldroyd-B at Wi = 1, 2, 4; linear PTT at ε = 0.25, 0.5 and Wi = 1), each artificial-stress
+# pair weight (seed, excess), at r₀ = 4e-4, 2.5e-4, 1.6e-4 m, with `walls.slip_length` 0 and 1e-3 m;
+# then one table per model and slip length (scripts/round_drop_slip.py; docs/axisymmetric.md quotes
+# it). Two runs at a time on one thread each: about 40 minutes on 2 cores.
+# Usage: scripts/round_drop_slip.sh [MODEL ...]   MODEL: ob1 ob2 ob4 ptt25 ptt50 (default: all)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT="${OUT:-target/round-slip}"
+BIN="${BIN:-target/release/ptt-sph}"
+[ "$BIN" = target/release/ptt-sph ] && cargo build --release -q
+declare -A MODEL=(
+    [ob1]=""
+    [ob2]="model.we=2"
+    [ob4]="model.we=4"
+    [ptt25]="model.constitutive=ptt-linear model.epsilon=0.25"
+    [ptt50]="model.constitutive=ptt-linear model.epsilon=0.5"
+)
+models=("$@")
+[ $# -eq 0 ] && models=(ob1 ob2 ob4 ptt25 ptt50)
+run() { # model weight slip r0
+    local dir="$OUT/$1/$2/slip$3/$4" sets=()
+    for kv in ${MODEL[$1]} artificial_stress.pair_weight=$2 walls.slip_length=$3 discretisation.spacing=$4; do
+        sets+=(--set "$kv")
+    done
+    [ -f "$dir/summary.json" ] && return 0   # done before: resumable
+    mkdir -p "$dir"
+    local start=$SECONDS
+    "$BIN" --headless cases/drop_axisymmetric.toml --threads 1 --no-frames --overwrite --out "$dir" \
+        "${sets[@]}" > "$dir.log" 2>&1 || true
+    echo $((SECONDS - start)) > "$dir.seconds"
+}
+jobs=()
+for r0 in 4e-4 2.5e-4 1.6e-4; do
+    for m in "${models[@]}"; do
+        for w in seed excess; do
+            for l in 0 1e-3; do jobs+=("$m $w $l $r0"); done
+        done
+    done
+done
+for ((k = 0; k < ${#jobs[@]}; k += 2)); do
+    run ${jobs[k]} &
+    [ $((k + 1)) -lt ${#jobs[@]} ] && run ${jobs[k + 1]}
+    wait
+done
+python3 scripts/round_drop_slip.py "$OUT" "${models[@]}"
