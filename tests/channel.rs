@@ -27,6 +27,16 @@ fn run_centreline(case: &Case, every: u64) -> (Vec<(Real, Real)>, Solver) {
     (samples, solver)
 }
 
+/// The largest |u_p2 − u_MOL| over the samples, in units of the reference's U₀, advancing the
+/// method-of-lines reference to each sample's time.
+fn worst_against_line(samples: &[(Real, Real)], line: &mut LineReference) -> Real {
+    let u = line.flow.u0();
+    samples.iter().fold(0.0, |worst: Real, &(t, u_sph)| {
+        line.advance_to(t);
+        worst.max((u_sph - line.u(0.5)).abs() / u)
+    })
+}
+
 #[test]
 fn oldroyd_b_follows_waters_and_king() {
     // Criterion: |u_p2 − u_WK| ≤ 2 % of the steady value U = 0.111803 at every sample to t = 5;
@@ -70,13 +80,8 @@ fn linear_ptt_transient_follows_the_line_reference() {
     // method-of-lines reference agrees with Waters & King to 2e-4 U at ε = 0, see analytical.rs).
     let c = case("cases/poiseuille_ptt.toml", &["time.end=3"]);
     let Some(Reference::Line(mut line)) = reference_of(&c) else { panic!("PTT reference") };
-    let u = line.flow.u0();
     let (samples, _) = run_centreline(&c, 20);
-    let mut worst: Real = 0.0;
-    for &(t, u_sph) in &samples {
-        line.advance_to(t);
-        worst = worst.max((u_sph - line.u(0.5)).abs() / u);
-    }
+    let worst = worst_against_line(&samples, &mut line);
     assert!(worst < 0.02, "max |u − u_MOL| = {:.3} % of U", 100.0 * worst);
 }
 
@@ -105,13 +110,8 @@ fn navier_slip_follows_the_line_reference() {
     {
         let c = case(file, &["walls.slip_length=0.1", &format!("time.end={end}")]);
         let Some(Reference::Line(mut line)) = reference_of(&c) else { panic!("{file}: a line reference") };
-        let u = line.flow.u0();
         let (samples, solver) = run_centreline(&c, 10);
-        let mut worst: Real = 0.0;
-        for &(t, u_sph) in &samples {
-            line.advance_to(t);
-            worst = worst.max((u_sph - line.u(0.5)).abs() / u);
-        }
+        let worst = worst_against_line(&samples, &mut line);
         assert!(worst < tolerance, "{file}: max |u − u_MOL| = {:.3} % of U", 100.0 * worst);
         if file.contains("newtonian") {
             let nu = c.physics().eta / c.fluid().density;
