@@ -89,7 +89,8 @@ impl Step<'_> {
     }
 
     /// The rates at the current positions: images and neighbours (renewed when `rebuild`), the
-    /// wall dummies' slip velocity (Navier slip only), kinematics, then — with a time step — ρ and τ advanced over it, then the stresses.
+    /// wall dummies' slip velocity (Navier slip only), kinematics, then — with a time step — ρ and
+    /// τ advanced over it, then the stresses.
     pub fn rates(&mut self, rebuild: bool, material_dt: Option<Real>) {
         self.place_images(rebuild);
         if rebuild {
