@@ -3,7 +3,7 @@
 # model (Oldroyd-B at Wi = 1, 2, 4; linear PTT at ε = 0.25, 0.5 and Wi = 1), each artificial-stress
 # pair weight (seed, excess), at r₀ = 4e-4, 2.5e-4, 1.6e-4 m, with `walls.slip_length` 0 and 1e-3 m;
 # then one table per model and slip length (scripts/round_drop_slip.py; docs/axisymmetric.md quotes
-# it). Two runs at a time on one thread each: about 40 minutes on 2 cores.
+# it). Two runs at a time on one thread each: about an hour on 2 cores.
 # Usage: scripts/round_drop_slip.sh [MODEL ...]   MODEL: ob1 ob2 ob4 ptt25 ptt50 (default: all)
 set -euo pipefail
 cd "$(dirname "$0")/.."
