@@ -23,13 +23,18 @@ def at(path, t_dv):
     return float(row["diameter"]) / D
 
 
+def beside(run, suffix, missing):
+    """The text of the file the shell script writes next to RUN (RUN.log, RUN.seconds)."""
+    path = run.parent / (run.name + suffix)
+    return path.read_text().strip() if path.exists() else missing
+
+
 def result(run):
-    probes = run / "probes.csv"
-    log = (run.parent / (run.name + ".log")).read_text() if (run.parent / (run.name + ".log")).exists() else ""
-    seconds = (run.parent / (run.name + ".seconds")).read_text().strip() if (run.parent / (run.name + ".seconds")).exists() else "?"
-    stopped = re.search(r"diverged at step \d+ \(t = ([0-9.]+) s\): (.*)", log)
     if not (run / "summary.json").exists():
         return None
+    probes = run / "probes.csv"
+    seconds = beside(run, ".seconds", "?")
+    stopped = re.search(r"diverged at step \d+ \(t = ([0-9.]+) s\): (.*)", beside(run, ".log", ""))
     rows = [r for r in csv.DictReader(open(probes)) if float(r["t"]) > 0.03]
     out = {"seconds": seconds, "stopped": stopped and f"stopped at {float(stopped.group(1)) / T:.2f} D/V ({stopped.group(2)[:60]})"}
     out["shed"] = max((int(float(r["shed"])) for r in rows), default=0)

@@ -91,12 +91,14 @@ impl Flow for Channel {
     /// for every other model and for walls with slip (no analytical transient exists).
     fn reference(&self, density: Real, rheology: Rheology, slip_length: Real) -> Option<Reference> {
         let channel = LineFlow { span: self.height, body_force: self.body_force, density, rheology };
-        let line = || LineReference::new(channel, LineReference::cells(&rheology)).with_slip(slip_length);
         Some(match rheology.model() {
-            _ if slip_length > 0.0 => Reference::Line(Box::new(line())),
-            Constitutive::Newtonian => Reference::Newtonian(channel),
-            Constitutive::OldroydB => Reference::OldroydB(channel),
-            _ => Reference::Line(Box::new(line())),
+            Constitutive::Newtonian if slip_length == 0.0 => Reference::Newtonian(channel),
+            Constitutive::OldroydB if slip_length == 0.0 => Reference::OldroydB(channel),
+            _ => {
+                let line =
+                    LineReference::new(channel, LineReference::cells(&rheology)).with_slip(slip_length);
+                Reference::Line(Box::new(line))
+            }
         })
     }
 
