@@ -331,6 +331,7 @@ impl Rheology {
         }
     }
 
+    #[inline]
     pub fn has_polymer(&self) -> bool {
         !matches!(self.law, Law::Newtonian | Law::CarreauYasuda(_)) && self.eta_p > 0.0
     }
@@ -344,6 +345,7 @@ impl Rheology {
     }
 
     /// The factor of the relaxation term, f(tr τ): 1 but for PTT (S8 and its exponential form).
+    #[inline]
     pub fn f(&self, trace: Real) -> Real {
         match self.law {
             Law::Ptt(p) => p.f(self, trace),
@@ -364,6 +366,7 @@ impl Rheology {
     /// S11: Dτ/Dt of the plane block and of the one diagonal component outside the plane (τ_zz of a
     /// planar flow, whose k_extra = 0; τ_θθ of an axisymmetric one, k_extra = k_θθ = v_r/r), with f
     /// of the whole trace.
+    #[inline]
     pub fn stress_rate(&self, k: DMat2, k_extra: Real, tau: DMat2, tau_extra: Real) -> (DMat2, Real) {
         if !self.has_polymer() {
             return (DMat2::ZERO, 0.0);

@@ -25,6 +25,7 @@ impl Unit for OldroydB {
 
 /// S11, corrected (the paper prints the relaxation term as −fτ; S6 and its units need 1/λ₁):
 /// Dτ/Dt = kτ + τkᵀ + (η_p/λ₁) γ̇ − (f/λ₁) τ, with γ̇ = k + kᵀ; f = 1 for Oldroyd-B.
+#[inline]
 pub fn rate(eta_p: Real, lambda: Real, k: DMat2, tau: DMat2, f: Real) -> DMat2 {
     let gamma_dot = k + k.transpose();
     k * tau + tau * k.transpose() + gamma_dot * (eta_p / lambda) - tau * (f / lambda)
@@ -33,6 +34,7 @@ pub fn rate(eta_p: Real, lambda: Real, k: DMat2, tau: DMat2, f: Real) -> DMat2 {
 /// The same for the one diagonal component outside the plane whose velocity gradient is `k_extra`
 /// (the hoop component of an axisymmetric flow, k_θθ = v_r/r):
 /// Dτ_θθ/Dt = 2k_θθ τ_θθ + (η_p/λ₁) 2k_θθ − (f/λ₁) τ_θθ.
+#[inline]
 pub fn extra_rate(eta_p: Real, lambda: Real, k_extra: Real, tau_extra: Real, f: Real) -> Real {
     2.0 * k_extra * tau_extra + 2.0 * k_extra * (eta_p / lambda) - tau_extra * (f / lambda)
 }

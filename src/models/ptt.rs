@@ -59,6 +59,7 @@ impl PttLaw {
     }
 
     /// f(tr τ) (S8 and its exponential form).
+    #[inline]
     pub fn f(&self, rheology: &Rheology, trace: Real) -> Real {
         let x = self.epsilon * rheology.lambda / rheology.eta_p * trace;
         match self.kind {

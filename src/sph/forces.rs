@@ -48,6 +48,8 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
     };
+    // Without artificial stress R is never read, and not computed.
+    let active = art.is_active();
     // (σ/ρ², R, p′/ρ²) of a particle with pressure p, density ρ, velocity gradient k, k_θθ and τ.
     let of_stress = |p: Real, rho: Real, k: DMat2, k_hoop: Real, tau: DMat2| {
         let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
@@ -56,7 +58,8 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
             return (DMat2::ZERO, DMat2::ZERO, 0.0);
         }
         let inv_rho2 = 1.0 / (rho * rho);
-        (sigma * inv_rho2, art.tensor(sigma, p, rho), (p - eos.p_b) * inv_rho2)
+        let tensor = if active { art.tensor(sigma, p, rho) } else { DMat2::ZERO };
+        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2)
     };
     let stress = |n: usize| {
         if n < layout.n_fluid {
@@ -96,8 +99,6 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
             }
         });
     } else {
-        // Without artificial stress R is never read, and not written.
-        let active = art.is_active();
         let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs, |((n0, sigma_rho2), r)| {
             for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
