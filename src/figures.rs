@@ -380,7 +380,9 @@ fn drop_sequence(plan: &Plan, progress: &Progress) -> anyhow::Result<image::Rgba
     let frames: Vec<Vec<image::RgbaImage>> = columns
         .par_iter()
         .map(|(file, sets)| -> anyhow::Result<Vec<image::RgbaImage>> {
-            let case = Case::builtin(file, &[sets.as_slice(), &["time.end=0.1".to_string()]].concat())?;
+            // Both columns framed alike, around the spreading drop.
+            let framing = ["time.end=0.1".to_string(), "output.view=[-0.04, -0.002, 0.04, 0.03]".to_string()];
+            let case = Case::builtin(file, &[sets.as_slice(), &framing].concat())?;
             let mut shots = vec![];
             let mut next = 0;
             let end = case.time().end;
@@ -389,8 +391,7 @@ fn drop_sequence(plan: &Plan, progress: &Progress) -> anyhow::Result<image::Rgba
                     crate::run::simulate(&case, |s| {
                         report(s.time / end);
                         if next < times.len() && s.time >= times[next] {
-                            let mut snap = Snapshot::of(s, &case);
-                            snap.view = (glam::DVec2::new(-0.04, -0.002), glam::DVec2::new(0.04, 0.03));
+                            let snap = Snapshot::of(s, &case);
                             let settings =
                                 FrameSettings { width: fw, height: fh, ..FrameSettings::default() };
                             shots.push(crate::render::render(&snap, &settings));

@@ -64,6 +64,10 @@ struct Cli {
     /// Simulated time between frames [s]; the same as --set output.frame_interval=T.
     #[arg(long)]
     frame_interval: Option<f64>,
+    /// The world box the frames show, X_MIN,Y_MIN,X_MAX,Y_MAX [m]; the same as --set
+    /// output.view=[X_MIN,Y_MIN,X_MAX,Y_MAX]. Default: the flow's own box.
+    #[arg(long, value_name = "X_MIN,Y_MIN,X_MAX,Y_MAX")]
+    view: Option<String>,
     /// Frame size WxH in pixels.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     size: (u32, u32),
@@ -537,6 +541,9 @@ fn overrides(cli: &Cli) -> Vec<String> {
     }
     if let Some(t) = cli.frame_interval {
         o.push(format!("output.frame_interval={t}"));
+    }
+    if let Some(v) = &cli.view {
+        o.push(format!("output.view=[{v}]"));
     }
     if cli.vtk {
         o.push("output.vtk=true".into());

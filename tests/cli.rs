@@ -30,6 +30,8 @@ fn invalid_values_exit_2_and_name_the_key() {
         ("model.beta=\"high\"", "beta"),
         ("channel.length=0.05", "channel.length"),
         ("fluid.artificial_viscosity=-0.1", "fluid.artificial_viscosity"),
+        ("output.view=[0.0, 0.0, -1.0, 1.0]", "output.view"),
+        ("output.view=[0.0, 0.0, 1.0]", "view"),
     ];
     for (set, key) in cases {
         let out = scratch("invalid");

@@ -122,3 +122,28 @@ fn frames_are_identical_for_one_and_two_threads() {
     };
     assert!(frame(1) == frame(2), "frames differ between 1 and 2 threads");
 }
+
+#[test]
+fn output_view_zooms_the_frame_onto_its_box() {
+    // The drop at rest, framed by the flow's box and by a box 1.25 times the drop's size around it:
+    // the snapshot takes the box, and the drop is drawn 2.3 times larger across (the flow's box is
+    // 5 D wide; 640x400 pixels), so it covers more than three times the pixels.
+    let whole = state(DROP, &[COARSE], 0);
+    let (lo, hi) = (
+        whole.x.iter().fold(whole.x[0], |a, &b| a.min(b)),
+        whole.x.iter().fold(whole.x[0], |a, &b| a.max(b)),
+    );
+    let (c, half) = ((lo + hi) * 0.5, (hi - lo) * 0.5 * 1.25);
+    let view =
+        format!("output.view=[{}, {}, {}, {}]", c.x - half.x, c.y - half.y, c.x + half.x, c.y + half.y);
+    let zoomed = state(DROP, &[COARSE, &view], 0);
+    assert!((zoomed.view.0 - (c - half)).length() < 1e-12 && (zoomed.view.1 - (c + half)).length() < 1e-12);
+    // Coloured pixels (the particles; not the grey plate and text) left of the colour bar.
+    let lit = |s: &Snapshot| {
+        let img = render(s, &settings(Field::Speed));
+        let plot = img.enumerate_pixels().filter(|(x, _, _)| *x < img.width() * 4 / 5);
+        plot.filter(|(_, _, p)| p.0[..3].iter().max().unwrap() - p.0[..3].iter().min().unwrap() > 40).count()
+    };
+    let (a, b) = (lit(&whole), lit(&zoomed));
+    assert!(b > 3 * a, "the drop covers {b} pixels zoomed against {a}");
+}

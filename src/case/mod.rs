@@ -17,6 +17,7 @@ pub use crate::models::{Constitutive, ModelFile};
 use crate::sph::Real;
 pub use crate::sph::WallStress;
 use file::{CaseFile, apply_override};
+use glam::DVec2;
 pub use physics::{Physics, TimeStepLimits};
 use std::path::Path;
 use std::sync::Arc;
@@ -254,6 +255,14 @@ impl Case {
         &self.output
     }
 
+    /// The world box (lower-left, upper-right) the frames show: `output.view`, else the flow's.
+    pub fn view_box(&self) -> (DVec2, DVec2) {
+        match self.output.view {
+            Some([x0, y0, x1, y1]) => (DVec2::new(x0, y0), DVec2::new(x1, y1)),
+            None => self.flow().view_box(),
+        }
+    }
+
     pub fn guard(&self) -> &GuardSpec {
         &self.guard
     }
@@ -431,6 +440,18 @@ mod tests {
         assert!(e.to_string().contains("model.beta"), "{e}");
         let e = Case::from_toml(CHANNEL, "t", "t", &set("model.colour=3")).unwrap_err();
         assert!(e.to_string().contains("colour"), "{e}");
+    }
+
+    #[test]
+    fn the_frames_show_the_flow_box_or_the_output_view() {
+        let c = Case::from_toml(CHANNEL, "t", "t", &[]).unwrap();
+        assert_eq!(c.view_box(), c.flow().view_box());
+        let c = Case::from_toml(CHANNEL, "t", "t", &["output.view=[-0.1, 0.0, 0.2, 0.5]".into()]).unwrap();
+        assert_eq!(c.view_box(), (DVec2::new(-0.1, 0.0), DVec2::new(0.2, 0.5)));
+        for bad in ["[0.2, 0.0, 0.1, 0.5]", "[0.0, 0.5, 0.2, 0.5]", "[0.0, 0.0, inf, 0.5]"] {
+            let e = Case::from_toml(CHANNEL, "t", "t", &[format!("output.view={bad}")]).unwrap_err();
+            assert!(e.to_string().contains("output.view") && e.to_string().contains("x_max > x_min"), "{e}");
+        }
     }
 
     #[test]

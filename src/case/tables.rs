@@ -150,6 +150,10 @@ pub struct Output {
     /// Simulated time between checkpoints (`checkpoint.bin`, for `--restart`) [s]; none when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_interval: Option<Real>,
+    /// The world box the frames show, [x_min, y_min, x_max, y_max] [m] (a round run: r as x, its
+    /// cross-section drawn whole); the flow's own box when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub view: Option<[Real; 4]>,
 }
 
 /// `[guard]`: divergence thresholds.
@@ -265,6 +269,15 @@ impl Output {
         }
         for &t in &self.profile_times {
             non_negative("output.profile_times", t, "times must be ≥ 0")?;
+        }
+        if let Some([x0, y0, x1, y1]) = self.view {
+            let ordered = x1 > x0 && y1 > y0 && [x0, y0, x1, y1].iter().all(|v| v.is_finite());
+            if !ordered {
+                let value = format!("[{x0}, {y0}, {x1}, {y1}]");
+                let reason =
+                    "must be [x_min, y_min, x_max, y_max] [m], finite, with x_max > x_min and y_max > y_min";
+                return Err(invalid("output.view", value, reason));
+            }
         }
         Ok(())
     }

@@ -37,7 +37,7 @@ impl Snapshot {
     /// simulated half r ≥ 0 and its mirror image (v_r and τ_rz reversed), with the axis marked.
     pub fn of(solver: &Solver, case: &Case) -> Self {
         let s = &solver.state;
-        let view = case.flow().view_box();
+        let view = case.view_box();
         let r0 = solver.params.spacing;
         // A wall without dummies (the pipe's, mirrors only) is drawn as a row of points on its line.
         let wall_points = |w: &crate::sph::Wall| -> Vec<DVec2> {
