@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# How much the round drop's recoil minimum depends on the regularisation: Oldroyd-B at Wi = 1 and 2,
+# on a no-slip plate and with `walls.slip_length` = 1 mm, each with the shipped settings and with the
+# artificial stress's coefficient halved, its pair weight switched to `excess`, and the artificial
+# viscosity α halved; then a table of each run's recoil minimum and its change against the shipped
+# settings (docs/axisymmetric.md quotes it). Two runs at a time on one thread each; resumable.
+# Usage: scripts/round_drop_sensitivity.sh [R0]   (default 2e-4, the shipped spacing; OUT=, BIN=)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+R0="${1:-2e-4}"
+OUT="${OUT:-target/round-sensitivity}/$R0"
+BIN="${BIN:-target/release/ptt-sph}"
+[ "$BIN" = target/release/ptt-sph ] && cargo build --release -q
+declare -A VARIANT=(
+    [shipped]=""
+    [coefficient_half]="artificial_stress.coefficient=0.3"
+    [excess]="artificial_stress.pair_weight=excess"
+    [alpha_half]="fluid.artificial_viscosity=0.05"
+)
+run() { # wi slip variant
+    local dir="$OUT/wi$1/slip$2/$3" sets=(--set "model.we=$1" --set "walls.slip_length=$2"
+        --set "discretisation.spacing=$R0")
+    for kv in ${VARIANT[$3]}; do sets+=(--set "$kv"); done
+    [ -f "$dir/summary.json" ] && return 0
+    mkdir -p "$dir"
+    local start=$SECONDS
+    "$BIN" --headless cases/drop_axisymmetric.toml --threads 1 --no-frames --overwrite --out "$dir" \
+        "${sets[@]}" > "$dir.log" 2>&1 || true
+    echo $((SECONDS - start)) > "$dir.seconds"
+}
+jobs=()
+for wi in 1 2; do
+    for slip in 0 1e-3; do
+        for v in shipped coefficient_half excess alpha_half; do jobs+=("$wi $slip $v"); done
+    done
+done
+for ((k = 0; k < ${#jobs[@]}; k += 2)); do
+    run ${jobs[k]} &
+    run ${jobs[k + 1]}
+    wait
+done
+python3 - "$OUT" <<'PY'
+import sys
+from pathlib import Path
+sys.path.insert(0, "scripts")
+from round_drop_benchmark import events
+out = Path(sys.argv[1])
+print("| Wi | ℓ | shipped | coefficient 0.3 | excess weight | α = 0.05 |")
+print("| --- | --- | --- | --- | --- | --- |")
+for wi in ("1", "2"):
+    for slip in ("0", "1e-3"):
+        base = None
+        cells = []
+        for v in ("shipped", "coefficient_half", "excess", "alpha_half"):
+            run = out / f"wi{wi}" / f"slip{slip}" / v
+            seconds = (run.parent / (v + ".seconds")).read_text().strip()
+            if "diverged" in (run.parent / (v + ".log")).read_text():
+                cells.append(f"stopped ({seconds} s)")
+                continue
+            d, t = events(run / "probes.csv")[0]["min"]
+            if base is None:
+                base = d
+                cells.append(f"{d:.4f} at {t:.2f} ({seconds} s)")
+            else:
+                cells.append(f"{d:.4f} at {t:.2f}, {100 * (d / base - 1):+.1f} % ({seconds} s)")
+        print(f"| {wi} | {'1 mm' if slip != '0' else '0'} | " + " | ".join(cells) + " |")
+PY
