@@ -62,6 +62,7 @@ for wi in ("1", "2"):
                 base = d
                 cells.append(f"{d:.4f} at {t:.2f} ({seconds} s)")
             else:
-                cells.append(f"{d:.4f} at {t:.2f}, {100 * (d / base - 1):+.1f} % ({seconds} s)")
+                change = f"{100 * (d / base - 1):+.1f}".replace("-", "−")
+                cells.append(f"{d:.4f} at {t:.2f}, {change} % ({seconds} s)")
         print(f"| {wi} | {'1 mm' if slip != '0' else '0'} | " + " | ".join(cells) + " |")
 PY

@@ -135,3 +135,35 @@ fn without_artificial_viscosity_no_particle_passes_through_the_plate() {
         assert!(y_min > 0.0, "{weight}: lowest particle at y = {y_min} m");
     }
 }
+
+#[test]
+fn a_stressed_drop_does_not_push_itself_along_the_axis() {
+    // A small round drop at rest, without gravity and far above the plate, given a uniform shear
+    // stress τ_rz = 100 Pa (a fragment that carries its stress away from the body): its own stress
+    // must leave its axial momentum Σ M_i v_z at zero. The drop's conserving form keeps it within
+    // 1e-12 of Σ M_i |v_z| after 20 steps; the pipe's hoop form, given the same drop, pushes it
+    // (more than 10 % of Σ M_i |v_z|).
+    use ptt_sph::sph::DeviatorForm;
+    let axial_momentum = |deviator: DeviatorForm| {
+        let c = case(&["discretisation.spacing=7.5e-4", "drop.diameter=0.006", "drop.gravity=0"]);
+        let mut solver = ptt_sph::scenario::build(&c);
+        if let Some(axis) = solver.params.axisymmetry.as_mut() {
+            axis.deviator = deviator;
+        }
+        let s = &mut solver.state;
+        s.v.iter_mut().for_each(|v| *v = glam::DVec2::ZERO);
+        s.tau.iter_mut().for_each(|t| *t = glam::DMat2::from_cols_array(&[0.0, 100.0, 100.0, 0.0]));
+        for _ in 0..20 {
+            solver.advance().expect("stable");
+        }
+        let s = &solver.state;
+        let net: Real = (0..s.len()).map(|i| s.ring_mass[i] * s.v[i].y).sum();
+        let total: Real = (0..s.len()).map(|i| s.ring_mass[i] * s.v[i].y.abs()).sum();
+        assert!(total > 0.0, "the stress moved nothing");
+        net.abs() / total
+    };
+    let conserving = axial_momentum(DeviatorForm::Conserving);
+    assert!(conserving < 1e-12, "net axial momentum {conserving:e} of Σ M|v_z| (conserving form)");
+    let hoop = axial_momentum(DeviatorForm::Hoop);
+    assert!(hoop > 0.1, "net axial momentum {hoop:e} of Σ M|v_z| (hoop form)");
+}

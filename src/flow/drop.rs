@@ -7,7 +7,7 @@ use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::analysis::spreading::spreading;
 use crate::check::{CaseError, invalid, positive};
 use crate::sph::walls::wall_row;
-use crate::sph::{Axisymmetry, Real, Solver, Wall};
+use crate::sph::{Axisymmetry, DeviatorForm, Real, Solver, Wall};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -175,7 +175,12 @@ impl Flow for Drop {
                 areas: Some(areas),
                 walls: vec![self.plate(wall_row(0.0, 0.0, w, r0, 0.0))],
                 periodic: None,
-                axisymmetry: Some(Axisymmetry { radial: DVec2::X, min_radius: 0.5 * r0 }),
+                // A free surface breaks up: the conserving form, so no fragment pushes itself.
+                axisymmetry: Some(Axisymmetry {
+                    radial: DVec2::X,
+                    min_radius: 0.5 * r0,
+                    deviator: DeviatorForm::Conserving,
+                }),
                 domain: (DVec2::ZERO, DVec2::new(w, top)),
             }
         } else {

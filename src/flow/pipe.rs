@@ -10,7 +10,7 @@ use crate::analysis::pipe::Pipe as Exact;
 use crate::analysis::probes::{self, ProbeRow, Reference};
 use crate::check::CaseError;
 use crate::models::{Constitutive, Rheology};
-use crate::sph::{Axisymmetry, PeriodicX, Real, Solver, Wall};
+use crate::sph::{Axisymmetry, DeviatorForm, PeriodicX, Real, Solver, Wall};
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
@@ -89,7 +89,11 @@ impl Flow for Pipe {
             x,
             walls: vec![wall],
             periodic: Some(PeriodicX { x_min: 0.0, length: self.length }),
-            axisymmetry: Some(Axisymmetry { radial: DVec2::Y, min_radius: 0.5 * r0 }),
+            axisymmetry: Some(Axisymmetry {
+                radial: DVec2::Y,
+                min_radius: 0.5 * r0,
+                deviator: DeviatorForm::Hoop,
+            }),
             domain: (DVec2::new(-self.length, 0.0), DVec2::new(2.0 * self.length, self.radius)),
         }
     }

@@ -25,7 +25,22 @@
 //! (uniform: no hoop force) and the deviatoric stress stay in the planar sum with the hoop term.
 //! Writing p′'s hoop term as the same pair sum of p′_i (a difference form, exact for a uniform p′
 //! on any particle arrangement) breaks the conservation again: the round drop then threw a particle
-//! off at t = 0.09 s at both 5e-4 and 2.5e-4 m.
+//! off at t = 0.09 s at both 5e-4 and 2.5e-4 m. This is the pipe's form ([`DeviatorForm::Hoop`]).
+//!
+//! A free-surface drop breaks up, and in that form a fragment on the axis is pushed along it by its
+//! own shear stress σ_rz/(ρr), which no pair term balances: rings thrown out of the top of the
+//! domain. The drop therefore takes the conserving form ([`DeviatorForm::Conserving`]): everything
+//! but p_b, σ′ = σ + p_b I, and the artificial stress R, go into the pair sum with r̃_j = max(|r_j|, r₀/2),
+//! a ghost weighed as its source, and the artificial viscosity's pair term by (r̃_i + r̃_j)/(2r̃_i):
+//!
+//! Dv_i/Dt = Σ_j μ_j (σ_i/ρ_i² + σ_j/ρ_j² + (r̃_j/r̃_i − 1) σ′_j/ρ_j² + (R_i + (r̃_j/r̃_i) R_j) f_ij)·∇_i W_ij
+//! − (2η_s k_θθ,i + τ_θθ,i − p′_i) e_r/(ρ_i r̃_i).
+//!
+//! With the ring mass M_i = 2π r̃_i μ_i every pair's axial forces on the two rings are equal and
+//! opposite, the pairs of a ring and a ghost included (ring i on k's ghost against k on i's), so no
+//! body pushes itself along the axis. The price: a ghost's r̃_j σ′_j is not the smooth continuation of
+//! rσ across the axis, which biases the shear stress within a kernel of the axis (in the pipe, the
+//! innermost ring's τ_rz comes out 5 times the exact value); docs/axisymmetric.md has both forms' results.
 //!
 //! The axis: every particle within the kernel's reach of r = 0 gets a ghost reflected across it
 //! (position and velocity reflected, v_r and τ_rz change sign, ρ, p and the plane mass copied), so
@@ -46,6 +61,21 @@ pub struct Axisymmetry {
     pub radial: DVec2,
     /// Smallest radius the 1/r terms are taken at: half the particle spacing [m].
     pub min_radius: Real,
+    /// Where the momentum equation takes the deviatoric stress η_s γ̇ + τ.
+    pub deviator: DeviatorForm,
+}
+
+/// Where the momentum equation takes the deviatoric stress D = η_s γ̇ + τ (module note).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DeviatorForm {
+    /// In the planar pair sum, with the hoop term D·e_r/(ρ r̃): right for a smooth field next to
+    /// the axis (the pipe's), but a fragment on the axis is pushed by its own stress.
+    Hoop,
+    /// In the pair sum Σ_j μ_j (|r_j|/r̃_i − 1) D_j/ρ_j² ·∇_i W_ij (a ghost weighed as its source),
+    /// which conserves the axial momentum of every pair of rings, the pairs across the axis
+    /// included: no body pushes itself along the axis (a free-surface drop). The price is a bias
+    /// of the shear stress within a kernel of the axis (docs/axisymmetric.md).
+    Conserving,
 }
 
 impl Axisymmetry {
@@ -118,6 +148,16 @@ impl Axisymmetry {
     pub fn radius_ratio(&self, x_i: DVec2, x_j: DVec2) -> Real {
         self.radius(x_j) / self.regularised_radius(x_i)
     }
+
+    /// r̃_j/r̃_i − 1 with r̃_j = max(|r_j|, r₀/2), a ghost weighed as its source: the weight of
+    /// neighbour j's stress in the conserving pair sum ([`DeviatorForm::Conserving`]), on top of
+    /// the planar sum's. Ring i's mass is 2π r̃_i μ_i, so the pair's forces on the two rings'
+    /// masses are equal and opposite.
+    /// `inv_radius_i` = 1/r̃_i, computed once per ring.
+    #[inline]
+    pub fn conserving_weight(&self, inv_radius_i: Real, x_j: DVec2) -> Real {
+        self.radius(x_j).abs().max(self.min_radius) * inv_radius_i - 1.0
+    }
 }
 
 fn outer(a: DVec2, b: DVec2) -> DMat2 {
@@ -129,12 +169,12 @@ mod tests {
     use super::*;
 
     fn drop_axis() -> Axisymmetry {
-        Axisymmetry { radial: DVec2::X, min_radius: 0.5 }
+        Axisymmetry { radial: DVec2::X, min_radius: 0.5, deviator: DeviatorForm::Hoop }
     }
 
     #[test]
     fn reflection_flips_the_radial_components_only() {
-        for a in [drop_axis(), Axisymmetry { radial: DVec2::Y, min_radius: 0.5 }] {
+        for a in [drop_axis(), Axisymmetry { radial: DVec2::Y, ..drop_axis() }] {
             let x = DVec2::new(0.3, -1.7);
             assert_eq!(a.reflect(a.reflect(x)), x);
             assert_eq!(a.radius(a.reflect(x)), -a.radius(x));

@@ -4,7 +4,7 @@
 
 use super::Real;
 use super::artificial_stress::PairFactor;
-use super::axisymmetric::Axisymmetry;
+use super::axisymmetric::{Axisymmetry, DeviatorForm};
 use super::equations;
 use super::layout::Origin;
 use super::params::{Params, WallStress};
@@ -50,16 +50,18 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
     };
     // Without artificial stress R is never read, and not computed.
     let active = art.is_active();
-    // (σ/ρ², R, p′/ρ²) of a particle with pressure p, density ρ, velocity gradient k, k_θθ and τ.
+    // (σ/ρ², R, p′/ρ², (σ + p_b I)/ρ²) of a particle with pressure p, density ρ, velocity gradient
+    // k, k_θθ and τ.
     let of_stress = |p: Real, rho: Real, k: DMat2, k_hoop: Real, tau: DMat2| {
         let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
         if sigma == DMat2::ZERO {
             // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
-            return (DMat2::ZERO, DMat2::ZERO, 0.0);
+            return (DMat2::ZERO, DMat2::ZERO, 0.0, DMat2::ZERO);
         }
         let inv_rho2 = 1.0 / (rho * rho);
         let tensor = if active { art.tensor(sigma, p, rho) } else { DMat2::ZERO };
-        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2)
+        let conserved = (sigma + DMat2::IDENTITY * eos.p_b) * inv_rho2;
+        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, conserved)
     };
     let stress = |n: usize| {
         if n < layout.n_fluid {
@@ -91,18 +93,31 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         );
         of_stress(p, rho, k, k_hoop, tau)
     };
-    if params.axisymmetry.is_some() {
-        let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
-        team.for_each(runs.zip(s.p_acoustic_rho2.chunks_mut(LEAF)), |(((n0, sigma_rho2), r), q)| {
-            for (n, ((sigma_rho2, r), q)) in (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q)) {
-                (*sigma_rho2, *r, *q) = stress(n);
+    if let Some(axis) = params.axisymmetry {
+        let runs =
+            leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF)).zip(s.p_acoustic_rho2.chunks_mut(LEAF));
+        match axis.deviator {
+            DeviatorForm::Hoop => team.for_each(runs, |(((n0, sigma_rho2), r), q)| {
+                for (n, ((sigma_rho2, r), q)) in (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q)) {
+                    (*sigma_rho2, *r, *q, _) = stress(n);
+                }
+            }),
+            DeviatorForm::Conserving => {
+                team.for_each(runs.zip(s.conserved_rho2.chunks_mut(LEAF)), |(runs, d)| {
+                    let (((n0, sigma_rho2), r), q) = runs;
+                    for (n, (((sigma_rho2, r), q), d)) in
+                        (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q).zip(d))
+                    {
+                        (*sigma_rho2, *r, *q, *d) = stress(n);
+                    }
+                })
             }
-        });
+        }
     } else {
         let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs, |((n0, sigma_rho2), r)| {
             for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
-                let (sigma, tensor, _) = stress(n);
+                let (sigma, tensor, _, _) = stress(n);
                 *sigma_rho2 = sigma;
                 if active {
                     *r = tensor;
@@ -130,7 +145,11 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
 fn hoop_force(axis: &Axisymmetry, params: &Params, state: &FluidState, sums: &PairSums, i: usize) -> DVec2 {
     let k_hoop = axis.hoop_strain_rate(state.x[i], state.v[i]);
     let (rho, eta_s) = (state.rho[i], params.rheology.solvent_viscosity(sums.k, k_hoop));
-    let deviator = (sums.k + sums.k.transpose()) * eta_s + state.tau[i];
+    // The conserving form has the share of η_s γ̇ + τ along e_r in its pair sum.
+    let deviator = match axis.deviator {
+        DeviatorForm::Hoop => (sums.k + sums.k.transpose()) * eta_s + state.tau[i],
+        DeviatorForm::Conserving => DMat2::ZERO,
+    };
     let hoop_deviator = 2.0 * eta_s * k_hoop + state.tau_extra[i];
     let p_acoustic = params.eos.pressure(rho) - params.eos.p_b;
     axis.hoop_acceleration(state.x[i], rho, deviator, hoop_deviator, p_acoustic)
@@ -182,12 +201,26 @@ fn momentum_of<const AXISYMMETRIC: bool>(
     let (neighbours, kern, sigma_rho2, art) = (&s.neighbours, &s.kern, &s.sigma_rho2, &s.art);
     let axis = if AXISYMMETRIC { axis } else { None };
     let base = neighbours.start[i];
+    let inv_radius_i = axis.map_or(0.0, |a| 1.0 / a.regularised_radius(s.x[i]));
     let mut acc = DVec2::ZERO;
     for (n, &j) in neighbours.of(i).iter().enumerate() {
         let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
         let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
+        // Neighbour j's axisymmetric share (module note): p′ weighted by r_j/r̃_i, or in the
+        // conserving form its stress but p_b, and its artificial stress, by |r_j|/r̃_i.
+        let mut r_j = art[j];
         if let Some(axis) = axis {
-            m_ij -= DMat2::IDENTITY * ((axis.radius_ratio(s.x[i], s.x[j]) - 1.0) * s.p_acoustic_rho2[j]);
+            match axis.deviator {
+                DeviatorForm::Hoop => {
+                    let ratio = axis.radius_ratio(s.x[i], s.x[j]);
+                    m_ij -= DMat2::IDENTITY * ((ratio - 1.0) * s.p_acoustic_rho2[j]);
+                }
+                DeviatorForm::Conserving => {
+                    let weight = axis.conserving_weight(inv_radius_i, s.x[j]);
+                    m_ij += s.conserved_rho2[j] * weight;
+                    r_j *= 1.0 + weight;
+                }
+            }
         }
         if let Some(factor) = pair_factor {
             let f = if AXISYMMETRIC {
@@ -195,7 +228,7 @@ fn momentum_of<const AXISYMMETRIC: bool>(
             } else {
                 factor.of(w)
             };
-            m_ij += (art[i] + art[j]) * f;
+            m_ij += (art[i] + r_j) * f;
         }
         let a_ij = equations::momentum(m_ij, g);
         acc += if AXISYMMETRIC { a_ij * s.mu[j] } else { a_ij };

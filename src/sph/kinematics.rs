@@ -3,7 +3,7 @@
 //! artificial viscosity's pair sum.
 
 use super::Real;
-use super::axisymmetric::Axisymmetry;
+use super::axisymmetric::{Axisymmetry, DeviatorForm};
 use super::equations;
 use super::neighbours::{NeighbourList, delta};
 use super::params::Params;
@@ -104,6 +104,8 @@ fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
     let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 } =
         *pairs;
     let (kernel, periodic) = (params.kernel, params.periodic);
+    let conserving = params.axisymmetry.filter(|a| AXISYMMETRIC && a.deviator == DeviatorForm::Conserving);
+    let inv_radius_i = conserving.map_or(0.0, |a| 1.0 / a.regularised_radius(x[i]));
     let (mut k, mut d_rho, mut r_min, mut viscous) = (DMat2::ZERO, 0.0, Real::INFINITY, DVec2::ZERO);
     let rho_i = rho[i];
     // The kernel values of a block of pairs are computed lane by lane over fixed-size arrays,
@@ -137,6 +139,12 @@ fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
             d_rho += equations::continuity(m_j, v_ji, g);
             if VISCOUS {
                 let pi = equations::artificial_viscosity(q[n], v_ji, DVec2::new(dx[n], dy[n]));
+                // The conserving form weighs the pair by (r̃_i + |r_j|)/(2r̃_i), symmetric in the
+                // rings' masses: the viscosity conserves their axial momentum.
+                let pi = match conserving {
+                    Some(axis) => pi * (1.0 + 0.5 * axis.conserving_weight(inv_radius_i, x[j])),
+                    None => pi,
+                };
                 viscous += g * if AXISYMMETRIC { pi * m_j } else { pi };
             }
             if j < nf {

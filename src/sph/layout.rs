@@ -5,7 +5,7 @@
 //! images ([`Layout::image`]).
 
 use super::Real;
-use super::axisymmetric::Axisymmetry;
+use super::axisymmetric::{Axisymmetry, DeviatorForm};
 use super::neighbours::delta;
 use super::params::Params;
 use super::scratch::{Images, LEAF, PairSums, Scratch, leaves};
@@ -270,9 +270,11 @@ pub(super) fn assemble(team: &Team, params: &Params, mass: Real, state: &FluidSt
             *volume = if axis.is_some() { mu[n] } else { mass } / *rho;
         }
     });
-    if axis.is_some() {
+    if let Some(axis) = axis {
         s.hoop_force.resize(s.n_fluid, DVec2::ZERO);
         s.p_acoustic_rho2.resize(n, 0.0);
+        let conserving = axis.deviator == DeviatorForm::Conserving;
+        s.conserved_rho2.resize(if conserving { n } else { 0 }, DMat2::ZERO);
     }
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);

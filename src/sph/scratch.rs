@@ -48,6 +48,9 @@ pub(super) struct Scratch {
     pub hoop_force: Vec<DVec2>,
     /// p′/ρ² of every particle, p′ = p − p_b (axisymmetric runs only).
     pub p_acoustic_rho2: Vec<Real>,
+    /// (σ + p_b I)/ρ² of every particle: its stress but the uniform background pressure
+    /// (axisymmetric runs with [`super::DeviatorForm::Conserving`]).
+    pub conserved_rho2: Vec<DMat2>,
     pub neighbours: NeighbourList,
     /// Fluid positions at the last neighbour rebuild.
     pub built_at: Vec<DVec2>,
