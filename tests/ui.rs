@@ -359,7 +359,9 @@ fn assert_runs_inside_plots(app: &Explorer) {
 
 #[test]
 fn the_round_drop_width_peak_stays_inside_its_plot() {
-    // Seen under Xvfb: the round drop's width peak (0.0347 m at t ≈ 0.078 s) ran off the top.
+    // Seen under Xvfb: the round drop's width peak (0.0347 m at t ≈ 0.078 s) ran off the top. The
+    // peak is 0.0338 m since the drop conserves axial momentum; the check below makes sure the run
+    // still reaches it, so that the plot's top is what is tested.
     let (mut h, thread) =
         live_case("cases/drop_axisymmetric.toml", &["discretisation.spacing=4e-4", "time.end=0.08"]);
     until(&mut h, "the run to end", |a| a.status().finished);
@@ -369,7 +371,7 @@ fn the_round_drop_width_peak_stays_inside_its_plot() {
     let app = h.state();
     assert_runs_inside_plots(app);
     let peak = app.current.samples.iter().filter_map(|s| s.values[0]).fold(0.0, f64::max);
-    assert!(peak > 0.034, "the peak {peak} m");
+    assert!(peak > 0.0335, "the peak {peak} m");
     assert!(
         peak < app.legend_floors[0],
         "the peak {peak} m reaches the legend's band from {}",
