@@ -207,7 +207,7 @@ fn momentum_of<const AXISYMMETRIC: bool>(
         let (j, PairKernel { w, grad_w: g }) = (j as usize, kern[base + n]);
         let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
         // Neighbour j's axisymmetric share (module note): p′ weighted by r_j/r̃_i, or in the
-        // conserving form its stress but p_b, and its artificial stress, by |r_j|/r̃_i.
+        // conserving form its stress but p_b, and its artificial stress, by r̃_j/r̃_i.
         let mut r_j = art[j];
         if let Some(axis) = axis {
             match axis.deviator {
