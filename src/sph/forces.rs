@@ -50,18 +50,17 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
     };
     // Without artificial stress R is never read, and not computed.
     let active = art.is_active();
-    // (σ/ρ², R, p′/ρ², (σ + p_b I)/ρ²) of a particle with pressure p, density ρ, velocity gradient
-    // k, k_θθ and τ.
+    // (σ/ρ², R, p′/ρ², p_b/ρ²) of a particle with pressure p, density ρ, velocity gradient k, k_θθ
+    // and τ.
     let of_stress = |p: Real, rho: Real, k: DMat2, k_hoop: Real, tau: DMat2| {
         let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
         if sigma == DMat2::ZERO {
             // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
-            return (DMat2::ZERO, DMat2::ZERO, 0.0, DMat2::ZERO);
+            return (DMat2::ZERO, DMat2::ZERO, 0.0, 0.0);
         }
         let inv_rho2 = 1.0 / (rho * rho);
         let tensor = if active { art.tensor(sigma, p, rho) } else { DMat2::ZERO };
-        let conserved = (sigma + DMat2::IDENTITY * eos.p_b) * inv_rho2;
-        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, conserved)
+        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, eos.p_b * inv_rho2)
     };
     let stress = |n: usize| {
         if n < layout.n_fluid {
@@ -108,7 +107,10 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
                     for (n, (((sigma_rho2, r), q), d)) in
                         (n0..).zip(sigma_rho2.iter_mut().zip(r).zip(q).zip(d))
                     {
-                        (*sigma_rho2, *r, *q, *d) = stress(n);
+                        let p_b_rho2;
+                        (*sigma_rho2, *r, *q, p_b_rho2) = stress(n);
+                        // (σ + p_b I)/ρ²: the stress of the conserving pair sum.
+                        *d = *sigma_rho2 + DMat2::IDENTITY * p_b_rho2;
                     }
                 })
             }
@@ -208,7 +210,7 @@ fn momentum_of<const AXISYMMETRIC: bool>(
         let mut m_ij = sigma_rho2[i] + sigma_rho2[j];
         // Neighbour j's axisymmetric share (module note): p′ weighted by r_j/r̃_i, or in the
         // conserving form its stress but p_b, and its artificial stress, by r̃_j/r̃_i.
-        let mut r_j = art[j];
+        let mut art_weight = 1.0;
         if let Some(axis) = axis {
             match axis.deviator {
                 DeviatorForm::Hoop => {
@@ -218,7 +220,7 @@ fn momentum_of<const AXISYMMETRIC: bool>(
                 DeviatorForm::Conserving => {
                     let weight = axis.conserving_weight(inv_radius_i, s.x[j]);
                     m_ij += s.conserved_rho2[j] * weight;
-                    r_j *= 1.0 + weight;
+                    art_weight += weight;
                 }
             }
         }
@@ -228,7 +230,7 @@ fn momentum_of<const AXISYMMETRIC: bool>(
             } else {
                 factor.of(w)
             };
-            m_ij += (art[i] + r_j) * f;
+            m_ij += (art[i] + art[j] * art_weight) * f;
         }
         let a_ij = equations::momentum(m_ij, g);
         acc += if AXISYMMETRIC { a_ij * s.mu[j] } else { a_ij };
