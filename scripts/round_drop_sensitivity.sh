@@ -17,16 +17,11 @@ declare -A VARIANT=(
     [excess]="artificial_stress.pair_weight=excess"
     [alpha_half]="fluid.artificial_viscosity=0.05"
 )
+source scripts/round_drop_runs.sh
 run() { # wi slip variant
-    local dir="$OUT/wi$1/slip$2/$3" sets=(--set "model.we=$1" --set "walls.slip_length=$2"
-        --set "discretisation.spacing=$R0")
-    for kv in ${VARIANT[$3]}; do sets+=(--set "$kv"); done
-    [ -f "$dir/summary.json" ] && return 0
-    mkdir -p "$dir"
-    local start=$SECONDS
-    "$BIN" --headless cases/drop_axisymmetric.toml --threads 1 --no-frames --overwrite --out "$dir" \
-        "${sets[@]}" > "$dir.log" 2>&1 || true
-    echo $((SECONDS - start)) > "$dir.seconds"
+    # shellcheck disable=SC2086  # a variant's sets are words
+    round_drop_run "$OUT/wi$1/slip$2/$3" model.we="$1" walls.slip_length="$2" \
+        discretisation.spacing="$R0" ${VARIANT[$3]}
 }
 jobs=()
 for wi in 1 2; do
@@ -34,11 +29,7 @@ for wi in 1 2; do
         for v in shipped coefficient_half excess alpha_half; do jobs+=("$wi $slip $v"); done
     done
 done
-for ((k = 0; k < ${#jobs[@]}; k += 2)); do
-    run ${jobs[k]} &
-    run ${jobs[k + 1]}
-    wait
-done
+in_pairs run "${jobs[@]}"
 python3 - "$OUT" <<'PY'
 import sys
 from pathlib import Path

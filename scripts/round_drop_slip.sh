@@ -19,17 +19,11 @@ declare -A MODEL=(
 )
 models=("$@")
 [ $# -eq 0 ] && models=(ob1 ob2 ob4 ptt25 ptt50)
+source scripts/round_drop_runs.sh
 run() { # model weight slip r0
-    local dir="$OUT/$1/$2/slip$3/$4" sets=()
-    for kv in ${MODEL[$1]} artificial_stress.pair_weight=$2 walls.slip_length=$3 discretisation.spacing=$4; do
-        sets+=(--set "$kv")
-    done
-    [ -f "$dir/summary.json" ] && return 0   # done before: resumable
-    mkdir -p "$dir"
-    local start=$SECONDS
-    "$BIN" --headless cases/drop_axisymmetric.toml --threads 1 --no-frames --overwrite --out "$dir" \
-        "${sets[@]}" > "$dir.log" 2>&1 || true
-    echo $((SECONDS - start)) > "$dir.seconds"
+    # shellcheck disable=SC2086  # a model's sets are words
+    round_drop_run "$OUT/$1/$2/slip$3/$4" ${MODEL[$1]} artificial_stress.pair_weight="$2" \
+        walls.slip_length="$3" discretisation.spacing="$4"
 }
 jobs=()
 for r0 in 4e-4 2.5e-4 1.6e-4; do
@@ -39,9 +33,5 @@ for r0 in 4e-4 2.5e-4 1.6e-4; do
         done
     done
 done
-for ((k = 0; k < ${#jobs[@]}; k += 2)); do
-    run ${jobs[k]} &
-    [ $((k + 1)) -lt ${#jobs[@]} ] && run ${jobs[k + 1]}
-    wait
-done
+in_pairs run "${jobs[@]}"
 python3 scripts/round_drop_slip.py "$OUT" "${models[@]}"

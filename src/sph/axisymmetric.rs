@@ -61,7 +61,7 @@ pub struct Axisymmetry {
     pub radial: DVec2,
     /// Smallest radius the 1/r terms are taken at: half the particle spacing [m].
     pub min_radius: Real,
-    /// Where the momentum equation takes the deviatoric stress η_s γ̇ + τ.
+    /// Where the momentum equation takes the stress beyond the planar sum.
     pub deviator: DeviatorForm,
 }
 
@@ -71,10 +71,11 @@ pub enum DeviatorForm {
     /// In the planar pair sum, with the hoop term D·e_r/(ρ r̃): right for a smooth field next to
     /// the axis (the pipe's), but a fragment on the axis is pushed by its own stress.
     Hoop,
-    /// In the pair sum Σ_j μ_j (|r_j|/r̃_i − 1) D_j/ρ_j² ·∇_i W_ij (a ghost weighed as its source),
-    /// which conserves the axial momentum of every pair of rings, the pairs across the axis
-    /// included: no body pushes itself along the axis (a free-surface drop). The price is a bias
-    /// of the shear stress within a kernel of the axis (docs/axisymmetric.md).
+    /// With p′ and the artificial stress, in the pair sum Σ_j μ_j (r̃_j/r̃_i − 1) σ′_j/ρ_j² ·∇_i W_ij,
+    /// σ′ = σ + p_b I and r̃_j = max(|r_j|, r₀/2) (a ghost weighed as its source), which conserves
+    /// the axial momentum of every pair of rings, the pairs across the axis included: no body
+    /// pushes itself along the axis (a free-surface drop). The price is a bias of the shear stress
+    /// within a kernel of the axis (docs/axisymmetric.md).
     Conserving,
 }
 

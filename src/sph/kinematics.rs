@@ -139,7 +139,7 @@ fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
             d_rho += equations::continuity(m_j, v_ji, g);
             if VISCOUS {
                 let pi = equations::artificial_viscosity(q[n], v_ji, DVec2::new(dx[n], dy[n]));
-                // The conserving form weighs the pair by (r̃_i + |r_j|)/(2r̃_i), symmetric in the
+                // The conserving form weighs the pair by (r̃_i + r̃_j)/(2r̃_i), symmetric in the
                 // rings' masses: the viscosity conserves their axial momentum.
                 let pi = match conserving {
                     Some(axis) => pi * (1.0 + 0.5 * axis.conserving_weight(inv_radius_i, x[j])),
