@@ -49,41 +49,46 @@ def change(a, b):
     return f"{100 * (b / a - 1):+.1f} %"
 
 
-out = Path(sys.argv[1])
-for model in sys.argv[2:]:
-    for slip in ["0", "1e-3"]:
-        print(f"\n{model}, walls.slip_length = {slip}\n")
-        print("| weight | r0 | first max | recoil min | D(4.7) | shed | closest pair (local) | wall s |")
-        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-        for weight in ["seed", "excess"]:
-            prev = None
-            for r0 in R0:
-                r = result(out / model / weight / f"slip{slip}" / r0)
-                if r is None:
-                    print(f"| {weight} | {r0} | not run (yet) | | | | | |")
-                    continue
-                if r["stopped"]:
-                    print(f"| {weight} | {r0} | {r['stopped']} | | | {r['shed']} | {r['pair']:.4f} | {r['seconds']} |")
-                    prev = None
-                    continue
-                (mx, tmx), (mn, tmn), d47 = r["max"], r["min"], r["d47"]
-                steps = f" ({change(prev[0], mx)}, {change(prev[1], mn)}, {change(prev[2], d47)})" if prev else ""
-                recoil = f"{mn:.4f} at {tmn:.2f}" if mn < mx else "none"
-                print(f"| {weight} | {r0} | {mx:.4f} at {tmx:.2f} | {recoil} | {d47:.4f}{steps} | {r['shed']} | {r['pair']:.4f} | {r['seconds']} |")
-                prev = (mx, mn, d47)
+def main():
+    out = Path(sys.argv[1])
+    for model in sys.argv[2:]:
+        for slip in ["0", "1e-3"]:
+            print(f"\n{model}, walls.slip_length = {slip}\n")
+            print("| weight | r0 | first max | recoil min | D(4.7) | shed | closest pair (local) | wall s |")
+            print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+            for weight in ["seed", "excess"]:
+                prev = None
+                for r0 in R0:
+                    r = result(out / model / weight / f"slip{slip}" / r0)
+                    if r is None:
+                        print(f"| {weight} | {r0} | not run (yet) | | | | | |")
+                        continue
+                    if r["stopped"]:
+                        print(f"| {weight} | {r0} | {r['stopped']} | | | {r['shed']} | {r['pair']:.4f} | {r['seconds']} |")
+                        prev = None
+                        continue
+                    (mx, tmx), (mn, tmn), d47 = r["max"], r["min"], r["d47"]
+                    steps = f" ({change(prev[0], mx)}, {change(prev[1], mn)}, {change(prev[2], d47)})" if prev else ""
+                    recoil = f"{mn:.4f} at {tmn:.2f}" if mn < mx else "none"
+                    print(f"| {weight} | {r0} | {mx:.4f} at {tmx:.2f} | {recoil} | {d47:.4f}{steps} | {r['shed']} | {r['pair']:.4f} | {r['seconds']} |")
+                    prev = (mx, mn, d47)
 
-# The recoil at a glance: the recoil minimum and D(4.7) at each r0 for every model, weight and slip
-# length, and how far apart the two weights are at the finest r0.
-print("\n| model | ℓ | weight | recoil min 4e-4 / 2.5e-4 / 1.6e-4 | D(4.7) 4e-4 / 2.5e-4 / 1.6e-4 |")
-print("| --- | --- | --- | --- | --- |")
-for model in sys.argv[2:]:
-    for slip in ["0", "1e-3"]:
-        finest = {}
-        for weight in ["seed", "excess"]:
-            rs = [result(out / model / weight / f"slip{slip}" / r0) for r0 in R0]
-            cell = lambda r, k: "—" if r is None else ("stopped" if r["stopped"] else f"{(r[k][0] if k == 'min' else r[k]):.4f}")
-            if rs[-1] and not rs[-1]["stopped"]:
-                finest[weight] = rs[-1]["min"][0]
-            print(f"| {model} | {slip} | {weight} | {' / '.join(cell(r, 'min') for r in rs)} | {' / '.join(cell(r, 'd47') for r in rs)} |")
-        if len(finest) == 2:
-            print(f"| {model} | {slip} | excess vs seed at 1.6e-4 | {change(finest['seed'], finest['excess'])} | |")
+    # The recoil at a glance: the recoil minimum and D(4.7) at each r0 for every model, weight and slip
+    # length, and how far apart the two weights are at the finest r0.
+    print("\n| model | ℓ | weight | recoil min 4e-4 / 2.5e-4 / 1.6e-4 | D(4.7) 4e-4 / 2.5e-4 / 1.6e-4 |")
+    print("| --- | --- | --- | --- | --- |")
+    for model in sys.argv[2:]:
+        for slip in ["0", "1e-3"]:
+            finest = {}
+            for weight in ["seed", "excess"]:
+                rs = [result(out / model / weight / f"slip{slip}" / r0) for r0 in R0]
+                cell = lambda r, k: "—" if r is None else ("stopped" if r["stopped"] else f"{(r[k][0] if k == 'min' else r[k]):.4f}")
+                if rs[-1] and not rs[-1]["stopped"]:
+                    finest[weight] = rs[-1]["min"][0]
+                print(f"| {model} | {slip} | {weight} | {' / '.join(cell(r, 'min') for r in rs)} | {' / '.join(cell(r, 'd47') for r in rs)} |")
+            if len(finest) == 2:
+                print(f"| {model} | {slip} | excess vs seed at 1.6e-4 | {change(finest['seed'], finest['excess'])} | |")
+
+
+if __name__ == "__main__":
+    main()
