@@ -3,11 +3,11 @@
 the regularisation), the mean over its members of the first maximum, the recoil minimum,
 D(4.7 D/V) (D/D0; scripts/round_drop_benchmark.py's events) and the foot on the plate at the recoil
 minimum ((contact_width + r0)/D0: below the minimum where the contact line has receded under the
-rim, equal to it where the rim stands on the plate), each with its standard error
-sd/sqrt(n); then the change of the means between consecutive resolutions, or against the shipped
-settings, with the standard error of that change. Also the most particles shed, the closest pair
-over the local spacing after impact (lowest over members) and the median wall time. A member that
-stopped is counted and left out of the means.
+rim, equal to it where the rim stands on the plate), each with its standard error sd/sqrt(n), the
+two extrema with their mean time [D/V]; then the change of the means between consecutive
+resolutions, or against the shipped settings, with the standard error of that change. Also the
+most particles shed, the closest pair over the local spacing after impact (lowest over members)
+and the median wall time. A member that stopped is counted and left out of the means.
 Usage: scripts/round_drop_ensemble.py OUT convergence|sensitivity NAME [NAME ...]
 """
 import csv
@@ -45,6 +45,8 @@ def cell(directory):
         mean = statistics.fmean(values) if values else float("nan")
         se = statistics.stdev(values) / len(values) ** 0.5 if len(values) > 1 else float("nan")
         out[e] = (mean, se)
+        if done and isinstance(done[0][e], tuple):
+            out[e + "_t"] = statistics.fmean(m[e][1] for m in done)
     out["shed"] = max((m["shed"] for m in members if m), default=0)
     out["pair"] = min((m["pair"] for m in members if m), default=float("nan"))
     seconds = [float(m["seconds"]) for m in members if m and m["seconds"] != "?"]
@@ -54,7 +56,8 @@ def cell(directory):
 
 def value(c, e):
     mean, se = c[e]
-    return f"{mean:.4f} ± {se:.4f}"
+    at = f" at {c[e + '_t']:.2f}" if e + "_t" in c else ""
+    return f"{mean:.4f} ± {se:.4f}{at}"
 
 
 def change(a, b, e):

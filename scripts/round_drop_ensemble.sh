@@ -9,7 +9,7 @@
 #        scripts/round_drop_ensemble.sh sensitivity WI ...      Oldroyd-B at Wi, r0 = 2e-4 m: the
 #          shipped settings, the artificial stress's coefficient halved, its pair weight switched,
 #          the artificial viscosity halved and off, no artificial stress, a slip length of 1 mm
-#        (MEMBERS=4, R0S, OUT=target/round-ensemble, BIN=target/release/ptt-sph)
+#        (MEMBERS=4, R0S, VARIANTS, OUT=target/round-ensemble, BIN=target/release/ptt-sph)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 study=$1
@@ -18,6 +18,7 @@ OUT="${OUT:-target/round-ensemble}"
 BIN="${BIN:-target/release/ptt-sph}"
 MEMBERS="${MEMBERS:-4}"
 R0S="${R0S:-4e-4 2.5e-4 1.6e-4}"
+VARIANTS="${VARIANTS:-shipped coefficient_half excess alpha_half alpha_zero none slip}"
 [ "$BIN" = target/release/ptt-sph ] && cargo build --release -q
 declare -A SETS=(
     [ob1]="" [ob2]="model.we=2" [ob4]="model.we=4"
@@ -43,7 +44,7 @@ for name in "$@"; do
             done
         done
     else
-        for v in shipped coefficient_half excess alpha_half alpha_zero none slip; do
+        for v in $VARIANTS; do
             for ((k = 0; k < MEMBERS; k++)); do
                 jobs+=("$OUT/sensitivity/wi$name/$v $k model.we=$name ${SETS[$v]}")
             done

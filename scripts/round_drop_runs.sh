@@ -1,4 +1,4 @@
-# Shared by the round-drop studies (round_drop_slip.sh, round_drop_sensitivity.sh); sourced, with
+# Shared by the round-drop studies (round_drop_slip.sh, round_drop_ensemble.sh); sourced, with
 # BIN set. round_drop_run DIR KEY=VALUE...: one run of cases/drop_axisymmetric.toml on one thread
 # into DIR, with DIR.log and its wall time in DIR.seconds; a run with a summary.json is not run
 # again (resumable). in_pairs FUNCTION JOB...: FUNCTION on each job's words, two at a time.
