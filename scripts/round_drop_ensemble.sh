@@ -12,6 +12,9 @@
 #        (MEMBERS=4, R0S, VARIANTS, OUT=target/round-ensemble, BIN=target/release/ptt-sph)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+usage() { sed -n '7,13s/^# \{0,1\}//p' "$0" >&2; exit 2; }
+[ $# -ge 2 ] || usage
+case $1 in convergence | sensitivity) ;; *) usage ;; esac
 study=$1
 shift
 OUT="${OUT:-target/round-ensemble}"
