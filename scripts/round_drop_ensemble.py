@@ -20,7 +20,6 @@ from round_drop_benchmark import D, T  # noqa: E402
 from round_drop_slip import result  # noqa: E402
 
 EVENTS = ("max", "min", "d47", "foot")
-VARIANTS = ("shipped", "coefficient_half", "excess", "alpha_half", "alpha_zero", "none", "slip")
 
 
 def foot_at(run, t_dv):
@@ -78,12 +77,15 @@ def table(rows, label):
 def main():
     out, study, names = Path(sys.argv[1]), sys.argv[2], sys.argv[3:]
     for name in names:
+        # The cells are the folders the shell script made: resolutions coarse to fine, or the
+        # shipped variant first and the others after it.
+        base = out / study / (name if study == "convergence" else f"wi{name}")
+        cells = [d.name for d in base.iterdir() if d.is_dir()]
         if study == "convergence":
-            base = out / "convergence" / name
-            keys = sorted((d.name for d in base.iterdir() if d.is_dir()), key=lambda r0: -float(r0))
+            keys = sorted(cells, key=lambda r0: -float(r0))
         else:
-            keys, base = VARIANTS, out / "sensitivity" / f"wi{name}"
-        rows = [(k, cell(base / k)) for k in keys if (base / k).is_dir()]
+            keys = sorted(cells, key=lambda v: (v != "shipped", v))
+        rows = [(k, cell(base / k)) for k in keys]
         print(f"\n{study} {name}")
         table(rows, "r0" if study == "convergence" else "variant")
         pairs = zip(rows, rows[1:]) if study == "convergence" else ((rows[0], r) for r in rows[1:])
