@@ -2,7 +2,7 @@
 # The output of a ptt-sph binary, to compare two builds for a restructuring that must change no
 # number: short runs of every shipped case with 1 and 2 threads (probes.csv, profiles.csv), and
 # frames, VTK, an animation and a --stop-at checkpoint of a round drop and a channel; then the
-# SHA-256 of every file in OUT/hashes.txt (about 20 s on 2 cores).
+# SHA-256 of every file in OUT/hashes.txt (about 25 s on 2 cores).
 # Usage: scripts/identity.sh BIN OUT            e.g. compare two builds:
 #   scripts/identity.sh old/ptt-sph /tmp/a; scripts/identity.sh target/release/ptt-sph /tmp/b
 #   diff /tmp/a/hashes.txt /tmp/b/hashes.txt && echo identical
@@ -24,6 +24,15 @@ for th in 1 2; do
   wait
   run drop_ptt_impact "$th" drop_ptt_impact --set discretisation.spacing=4e-4 --end-time 0.004 &
   run drop_axisymmetric "$th" drop_axisymmetric --set discretisation.spacing=5e-4 --end-time 0.034
+  wait
+  run poiseuille_giesekus "$th" poiseuille_giesekus --end-time 0.3 &
+  run poiseuille_fene_p "$th" poiseuille_fene_p --end-time 0.3
+  wait
+  run poiseuille_carreau "$th" poiseuille_carreau --end-time 0.3 &
+  run pipe_fene_p "$th" pipe_fene_p --end-time 0.3
+  wait
+  run drop_giesekus "$th" drop_giesekus --set discretisation.spacing=8e-4 --end-time 0.034 &
+  run drop_fene_p "$th" drop_fene_p --set discretisation.spacing=8e-4 --end-time 0.034
   wait
 done
 "$BIN" --headless drop_axisymmetric --set discretisation.spacing=8e-4 --end-time 0.03 --frame-interval 0.005 \
