@@ -82,3 +82,22 @@ fn start_up_of_uniaxial_extension_matches_the_table() {
         }
     }
 }
+
+#[test]
+fn the_plane_rate_is_the_whole_rate_of_a_planar_flow() {
+    // Where τ_zz of a planar flow stays zero (every law but FENE's), the solver steps the plane
+    // block alone: its rate must be the whole rate's plane block, bit for bit, and τ_zz's rate 0.
+    let k = DMat2::from_cols_array(&[0.3, -1.2, 2.0, -0.3]);
+    let tau = DMat2::from_cols_array(&[1.5, 0.4, 0.4, -0.2]);
+    let mut closed = 0;
+    for (name, law, _) in table() {
+        let r = polymer(law);
+        if r.plane_closed() {
+            let (plane, zz) = r.stress_rate(k, 0.0, tau, 0.0);
+            assert_eq!(r.plane_stress_rate(k, tau), plane, "{name}");
+            assert_eq!(zz, 0.0, "{name}");
+            closed += 1;
+        }
+    }
+    assert_eq!(closed, 4, "Oldroyd-B, both PTT forms and Giesekus step the plane block alone");
+}

@@ -376,16 +376,38 @@ impl Rheology {
             return fene.rate(self, k, k_extra, tau, tau_extra);
         }
         let f = self.f(tau.x_axis.x + tau.y_axis.y + tau_extra);
-        let (plane, extra) = (
-            oldroyd_b::rate(eta_p, lambda, k, tau, f),
-            oldroyd_b::extra_rate(eta_p, lambda, k_extra, tau_extra, f),
-        );
+        let extra = oldroyd_b::extra_rate(eta_p, lambda, k_extra, tau_extra, f);
         match self.law {
-            Law::Giesekus { alpha } => (
-                plane + giesekus::mobility(alpha, eta_p, tau),
-                extra + giesekus::extra_mobility(alpha, eta_p, tau_extra),
-            ),
-            _ => (plane, extra),
+            Law::Giesekus { alpha } => {
+                (self.plane_rate(k, tau, f), extra + giesekus::extra_mobility(alpha, eta_p, tau_extra))
+            }
+            _ => (self.plane_rate(k, tau, f), extra),
+        }
+    }
+
+    /// Whether τ_zz of a planar flow stays zero, so that [`Rheology::plane_stress_rate`] is the
+    /// whole of S11 there: every law but FENE's, whose conformation carries A_zz.
+    pub fn plane_closed(&self) -> bool {
+        !matches!(self.law, Law::Fene(_))
+    }
+
+    /// S11 of the plane block of a planar flow whose τ_zz stays zero ([`Rheology::plane_closed`]):
+    /// [`Rheology::stress_rate`] with k_zz = τ_zz = 0, without the third component.
+    #[inline]
+    pub fn plane_stress_rate(&self, k: DMat2, tau: DMat2) -> DMat2 {
+        if !self.has_polymer() {
+            return DMat2::ZERO;
+        }
+        self.plane_rate(k, tau, self.f(tau.x_axis.x + tau.y_axis.y))
+    }
+
+    /// The plane block of S11 under a non-FENE law with the relaxation factor f.
+    #[inline]
+    fn plane_rate(&self, k: DMat2, tau: DMat2, f: Real) -> DMat2 {
+        let plane = oldroyd_b::rate(self.eta_p, self.lambda, k, tau, f);
+        match self.law {
+            Law::Giesekus { alpha } => plane + giesekus::mobility(alpha, self.eta_p, tau),
+            _ => plane,
         }
     }
 

@@ -124,9 +124,8 @@ impl ArtificialStress {
         }
     }
 
-    /// R_i for a particle with total stress σ, pressure p and density ρ.
-    pub fn tensor(&self, sigma: DMat2, p: Real, rho: Real) -> DMat2 {
-        let inv_rho2 = 1.0 / (rho * rho);
+    /// R_i for a particle with total stress σ, pressure p and 1/ρ² (which the caller has at hand).
+    pub fn tensor(&self, sigma: DMat2, p: Real, inv_rho2: Real) -> DMat2 {
         match *self {
             ArtificialStress::None => DMat2::ZERO,
             ArtificialStress::Monaghan { coefficient } => {
@@ -206,7 +205,7 @@ mod tests {
 
     #[test]
     fn only_tension_is_corrected() {
-        let rho = 2.0;
+        let inv_rho2 = 0.25; // ρ = 2
         // Pure compression: no correction in any form.
         let compression = DMat2::IDENTITY * -5.0;
         for form in [
@@ -214,17 +213,17 @@ mod tests {
             ArtificialStress::Principal { coefficient: 0.2 },
             ArtificialStress::Component { b: 0.2 },
         ] {
-            assert_eq!(form.tensor(compression, 5.0, rho), DMat2::ZERO);
+            assert_eq!(form.tensor(compression, 5.0, inv_rho2), DMat2::ZERO);
         }
         // Uniaxial tension σ_xx = 4: R_xx = −0.2·4/4 = −0.2 for both tensor forms.
         let tension = DMat2::from_cols_array(&[4.0, 0.0, 0.0, -1.0]);
         for form in [ArtificialStress::Principal { coefficient: 0.2 }, ArtificialStress::Component { b: 0.2 }]
         {
-            let r = form.tensor(tension, 0.0, rho);
+            let r = form.tensor(tension, 0.0, inv_rho2);
             assert!((r.x_axis.x + 0.2).abs() < 1e-12 && r.y_axis.y.abs() < 1e-12, "{form:?}");
         }
         // Monaghan's form reads the pressure only: p = −4 gives R = −0.2 I.
-        let r = ArtificialStress::Monaghan { coefficient: 0.2 }.tensor(tension, -4.0, rho);
+        let r = ArtificialStress::Monaghan { coefficient: 0.2 }.tensor(tension, -4.0, inv_rho2);
         assert!(crate::sph::max_abs(r - DMat2::IDENTITY * -0.2) < 1e-12);
     }
 

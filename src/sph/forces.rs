@@ -59,7 +59,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
             return (DMat2::ZERO, DMat2::ZERO, 0.0, 0.0);
         }
         let inv_rho2 = 1.0 / (rho * rho);
-        let tensor = if active { art.tensor(sigma, p, rho) } else { DMat2::ZERO };
+        let tensor = if active { art.tensor(sigma, p, inv_rho2) } else { DMat2::ZERO };
         (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, eos.p_b * inv_rho2)
     };
     let stress = |n: usize| {

@@ -282,7 +282,9 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    /// Appends the neighbours of i to `out`.
+    /// Appends the neighbours of i to `out`. Kept out of line: inlined into the block loop it
+    /// compiles to slower code (docs/performance.md).
+    #[inline(never)]
     fn visit(&self, i: usize, out: &mut Vec<u32>) {
         let x_i = self.positions[i];
         // Outside the window a particle has no free particle within the radius.

@@ -16,6 +16,7 @@ use super::scratch::{LEAF, PairSums, leaves};
 use super::walls::Wall;
 use crate::team::Team;
 use glam::{DMat2, DVec2};
+use std::ops::{Add, Mul};
 
 /// The evolving state: the fluid particles, and the wall dummies' polymer stress when it is
 /// integrated ([`super::WallStress::Constitutive`]; empty otherwise). The polymer stress has the
@@ -124,14 +125,6 @@ impl FluidState {
     /// with [`super::WallStress::Constitutive`]).
     pub(super) fn advance_material(&mut self, team: &Team, dt: Real, params: &Params, sums: &[PairSums]) {
         let (rheology, axis) = (&params.rheology, params.axisymmetry);
-        // The midpoint rule on (τ, τ_extra) together, with k_extra = k_θθ of a fluid ring (0 for a
-        // planar particle and for a dummy, which is at rest).
-        let midpoint = |t: &PairSums, k_extra: Real, tau: DMat2, extra: Real| {
-            let rate = |tau, extra| rheology.stress_rate(t.k, k_extra, tau, extra);
-            let (d, de) = rate(tau, extra);
-            let (d, de) = rate(tau + d * (0.5 * dt), extra + de * (0.5 * dt));
-            (tau + d * dt, extra + de * dt)
-        };
         let (fluid, wall) = sums.split_at(self.x.len());
         if !rheology.has_polymer() {
             // τ of a fluid without polymer stays zero: only ρ advances.
@@ -140,6 +133,17 @@ impl FluidState {
             });
             return;
         }
+        // (τ, τ_extra) together, with k_extra = k_θθ of a fluid ring (0 for a planar particle and
+        // for a dummy, which is at rest); in a planar flow whose τ_zz stays zero, τ alone.
+        let plane_only = axis.is_none() && rheology.plane_closed();
+        let advance = |t: &PairSums, k_extra: Real, tau: &mut DMat2, extra: &mut Real| {
+            if plane_only {
+                *tau = midpoint(*tau, dt, |tau| rheology.plane_stress_rate(t.k, tau));
+            } else {
+                let rate = |s: Polymer| Polymer::from(rheology.stress_rate(t.k, k_extra, s.0, s.1));
+                Polymer(*tau, *extra) = midpoint(Polymer(*tau, *extra), dt, rate);
+            }
+        };
         let Self { x, v, rho, tau, tau_extra, wall_tau, wall_tau_extra, .. } = self;
         let k_hoop = |i: usize| Axisymmetry::hoop_strain_rate_in(axis, x[i], v[i]);
         let fluid_leaves =
@@ -147,7 +151,7 @@ impl FluidState {
         team.for_each(fluid_leaves, |((((i0, rho), tau), extra), sums)| {
             for (i, (((rho, tau), extra), t)) in (i0..).zip(rho.iter_mut().zip(tau).zip(extra).zip(sums)) {
                 *rho += t.drho * dt;
-                (*tau, *extra) = midpoint(t, k_hoop(i), *tau, *extra);
+                advance(t, k_hoop(i), tau, extra);
             }
         });
         let wall_leaves =
@@ -156,11 +160,45 @@ impl FluidState {
             for ((tau, extra), t) in wall_tau.iter_mut().zip(extra).zip(sums) {
                 // A dummy out of the fluid's reach (k = 0, τ = 0) stays at τ = 0: skip it.
                 if t.k != DMat2::ZERO || *tau != DMat2::ZERO || *extra != 0.0 {
-                    let (new, new_extra) = midpoint(t, 0.0, *tau, *extra);
-                    (*tau, *extra) = (Wall::without_normal_stress(new), new_extra);
+                    advance(t, 0.0, tau, extra);
+                    *tau = Wall::without_normal_stress(*tau);
                 }
             }
         });
+    }
+}
+
+/// The midpoint rule of S11 over dt: y + dt · rate(y + ½dt · rate(y)).
+#[inline]
+fn midpoint<S>(y: S, dt: Real, rate: impl Fn(S) -> S) -> S
+where
+    S: Copy + Add<Output = S> + Mul<Real, Output = S>,
+{
+    y + rate(y + rate(y) * (0.5 * dt)) * dt
+}
+
+/// A particle's polymer stress: the plane block and the third diagonal component, as the midpoint
+/// rule steps them together.
+#[derive(Clone, Copy)]
+struct Polymer(DMat2, Real);
+
+impl From<(DMat2, Real)> for Polymer {
+    fn from((tau, extra): (DMat2, Real)) -> Self {
+        Self(tau, extra)
+    }
+}
+
+impl Add for Polymer {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        Self(self.0 + o.0, self.1 + o.1)
+    }
+}
+
+impl Mul<Real> for Polymer {
+    type Output = Self;
+    fn mul(self, a: Real) -> Self {
+        Self(self.0 * a, self.1 * a)
     }
 }
 
