@@ -62,14 +62,14 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         let tensor = if active { art.tensor(sigma, p, inv_rho2) } else { DMat2::ZERO };
         (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, eos.p_b * inv_rho2)
     };
-    let stress = |n: usize| {
-        if n < layout.n_fluid {
-            // The fluid, which is nearly every particle, without the images' lookups.
-            let rho = state.rho[n];
-            let k_hoop = Axisymmetry::hoop_strain_rate_in(layout.axis, state.x[n], state.v[n]);
-            return of_stress(eos.pressure(rho), rho, sums[n].k, k_hoop, state.tau[n]);
-        }
-        // An image: its origin found once; ρ the source's (ρ₀ on a dummy).
+    // The fluid, which is nearly every particle, without the images' lookups.
+    let fluid_stress = |n: usize| {
+        let rho = state.rho[n];
+        let k_hoop = Axisymmetry::hoop_strain_rate_in(layout.axis, state.x[n], state.v[n]);
+        of_stress(eos.pressure(rho), rho, sums[n].k, k_hoop, state.tau[n])
+    };
+    // An image: its origin found once; ρ the source's (ρ₀ on a dummy).
+    let image_stress = |n: usize| {
         let (source, ghost) = layout.source(n);
         let origin = layout.origin(source);
         // A ghost of a fluid ring takes its source's k_θθ; a dummy or a mirror has none.
@@ -92,6 +92,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         );
         of_stress(p, rho, k, k_hoop, tau)
     };
+    let stress = |n: usize| if n < layout.n_fluid { fluid_stress(n) } else { image_stress(n) };
     if let Some(axis) = params.axisymmetry {
         let runs =
             leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF)).zip(s.p_acoustic_rho2.chunks_mut(LEAF));
@@ -119,7 +120,8 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs, |((n0, sigma_rho2), r)| {
             for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
-                let (sigma, tensor, _, _) = stress(n);
+                let (sigma, tensor, _, _) =
+                    if n < layout.n_fluid { fluid_stress(n) } else { image_stress(n) };
                 *sigma_rho2 = sigma;
                 if active {
                     *r = tensor;
