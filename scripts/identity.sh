@@ -8,32 +8,33 @@
 #   diff /tmp/a/hashes.txt /tmp/b/hashes.txt && echo identical
 set -u
 BIN=$1; OUT=$2; rm -rf "$OUT"; mkdir -p "$OUT"
-run() { name=$1; th=$2; shift 2; "$BIN" --headless --threads "$th" --no-frames --overwrite --out "$OUT/$name.t$th" "$@" > "$OUT/$name.t$th.log" 2>&1; }
+# Each run: a built-in case and its arguments; the output folder is the case's name.
+runs=(
+  "poiseuille_newtonian --end-time 0.3"
+  "poiseuille_oldroyd_b --end-time 0.3"
+  "poiseuille_ptt --end-time 0.6"
+  "poiseuille_giesekus --end-time 0.3"
+  "poiseuille_fene_p --end-time 0.3"
+  "poiseuille_carreau --end-time 0.3"
+  "pipe_newtonian --end-time 0.3"
+  "pipe_oldroyd_b --end-time 0.3"
+  "pipe_ptt --end-time 0.6"
+  "pipe_fene_p --end-time 0.3"
+  "drop_ptt --set discretisation.spacing=5e-4 --end-time 0.034"
+  "drop_newtonian --set discretisation.spacing=8e-4 --end-time 0.034"
+  "drop_ptt_impact --set discretisation.spacing=4e-4 --end-time 0.004"
+  "drop_axisymmetric --set discretisation.spacing=5e-4 --end-time 0.034"
+  "drop_giesekus --set discretisation.spacing=8e-4 --end-time 0.034"
+  "drop_fene_p --set discretisation.spacing=8e-4 --end-time 0.034"
+)
+run() { th=$1; name=$2; shift; "$BIN" --headless --threads "$th" --no-frames --overwrite --out "$OUT/$name.t$th" "$@" > "$OUT/$name.t$th.log" 2>&1; }
 for th in 1 2; do
-  run poiseuille_newtonian "$th" poiseuille_newtonian --end-time 0.3 &
-  run poiseuille_oldroyd_b "$th" poiseuille_oldroyd_b --end-time 0.3
-  wait
-  run poiseuille_ptt "$th" poiseuille_ptt --end-time 0.6 &
-  run pipe_newtonian "$th" pipe_newtonian --end-time 0.3
-  wait
-  run pipe_oldroyd_b "$th" pipe_oldroyd_b --end-time 0.3 &
-  run pipe_ptt "$th" pipe_ptt --end-time 0.6
-  wait
-  run drop_ptt "$th" drop_ptt --set discretisation.spacing=5e-4 --end-time 0.034 &
-  run drop_newtonian "$th" drop_newtonian --set discretisation.spacing=8e-4 --end-time 0.034
-  wait
-  run drop_ptt_impact "$th" drop_ptt_impact --set discretisation.spacing=4e-4 --end-time 0.004 &
-  run drop_axisymmetric "$th" drop_axisymmetric --set discretisation.spacing=5e-4 --end-time 0.034
-  wait
-  run poiseuille_giesekus "$th" poiseuille_giesekus --end-time 0.3 &
-  run poiseuille_fene_p "$th" poiseuille_fene_p --end-time 0.3
-  wait
-  run poiseuille_carreau "$th" poiseuille_carreau --end-time 0.3 &
-  run pipe_fene_p "$th" pipe_fene_p --end-time 0.3
-  wait
-  run drop_giesekus "$th" drop_giesekus --set discretisation.spacing=8e-4 --end-time 0.034 &
-  run drop_fene_p "$th" drop_fene_p --set discretisation.spacing=8e-4 --end-time 0.034
-  wait
+  # Two runs at a time.
+  for ((k = 0; k < ${#runs[@]}; k += 2)); do
+    run "$th" ${runs[k]} &
+    run "$th" ${runs[k + 1]}
+    wait
+  done
 done
 "$BIN" --headless drop_axisymmetric --set discretisation.spacing=8e-4 --end-time 0.03 --frame-interval 0.005 \
   --vtk --animate --overwrite --out "$OUT/files_round" --stop-at 0.029 > "$OUT/files_round.log" 2>&1
