@@ -22,7 +22,7 @@ use multiversion::multiversion;
 /// Axisymmetric runs: the Shepard averages also take the axis ghosts of the fluid, with their
 /// areas and reflected τ, and every fluid particle gets its hoop force.
 pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
-    let (rheology, eos) = (&params.rheology, params.eos);
+    let eos = params.eos;
     let art = params.artificial_stress;
     let layout = s.images.layout(params, s.n_fluid);
     let (neighbours, kern, sums, mu) = (&s.neighbours, &s.kern, &s.sums, &s.mu);
@@ -48,25 +48,12 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
     };
-    // Without artificial stress R is never read, and not computed.
-    let active = art.is_active();
-    // (σ/ρ², R, p′/ρ², p_b/ρ²) of a particle with pressure p, density ρ, velocity gradient k, k_θθ
-    // and τ.
-    let of_stress = |p: Real, rho: Real, k: DMat2, k_hoop: Real, tau: DMat2| {
-        let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
-        if sigma == DMat2::ZERO {
-            // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
-            return (DMat2::ZERO, DMat2::ZERO, 0.0, 0.0);
-        }
-        let inv_rho2 = 1.0 / (rho * rho);
-        let tensor = if active { art.tensor(sigma, p, inv_rho2) } else { DMat2::ZERO };
-        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, eos.p_b * inv_rho2)
-    };
+    let law = StressLaw { params, active: art.is_active() };
     // The fluid, which is nearly every particle, without the images' lookups.
     let fluid_stress = |n: usize| {
         let rho = state.rho[n];
         let k_hoop = Axisymmetry::hoop_strain_rate_in(layout.axis, state.x[n], state.v[n]);
-        of_stress(eos.pressure(rho), rho, sums[n].k, k_hoop, state.tau[n])
+        law.of(eos.pressure(rho), rho, sums[n].k, k_hoop, state.tau[n])
     };
     // An image: its origin found once; ρ the source's (ρ₀ on a dummy).
     let image_stress = |n: usize| {
@@ -90,7 +77,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
             layout.gradient_at(origin, source, sums, state),
             Axisymmetry::reflect_tensor,
         );
-        of_stress(p, rho, k, k_hoop, tau)
+        law.of(p, rho, k, k_hoop, tau)
     };
     let stress = |n: usize| if n < layout.n_fluid { fluid_stress(n) } else { image_stress(n) };
     if let Some(axis) = params.axisymmetry {
@@ -123,7 +110,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
                 let (sigma, tensor, _, _) =
                     if n < layout.n_fluid { fluid_stress(n) } else { image_stress(n) };
                 *sigma_rho2 = sigma;
-                if active {
+                if law.active {
                     *r = tensor;
                 }
             }
@@ -141,6 +128,31 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
                 *force = hoop_force(&axis, params, state, &sums[i], i);
             }
         });
+    }
+}
+
+/// What σ/ρ² and R of one particle take from the case.
+struct StressLaw<'a> {
+    params: &'a Params,
+    /// Whether there is artificial stress: without it R is never read, and not computed.
+    active: bool,
+}
+
+impl StressLaw<'_> {
+    /// (σ/ρ², R, p′/ρ², p_b/ρ²) of a particle with pressure p, density ρ, velocity gradient k,
+    /// k_θθ and τ. Inlined: the fluid's loop calls it for nearly every particle.
+    #[inline(always)]
+    fn of(&self, p: Real, rho: Real, k: DMat2, k_hoop: Real, tau: DMat2) -> (DMat2, DMat2, Real, Real) {
+        let (rheology, eos) = (&self.params.rheology, self.params.eos);
+        let sigma = equations::total_stress(p, rheology.solvent_viscosity(k, k_hoop), k, tau);
+        if sigma == DMat2::ZERO {
+            // A dummy out of the fluid's reach (p = p_b = 0, k = 0, τ = 0).
+            return (DMat2::ZERO, DMat2::ZERO, 0.0, 0.0);
+        }
+        let inv_rho2 = 1.0 / (rho * rho);
+        let art = self.params.artificial_stress;
+        let tensor = if self.active { art.tensor(sigma, p, inv_rho2) } else { DMat2::ZERO };
+        (sigma * inv_rho2, tensor, (p - eos.p_b) * inv_rho2, eos.p_b * inv_rho2)
     }
 }
 
