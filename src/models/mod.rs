@@ -377,12 +377,11 @@ impl Rheology {
         }
         let f = self.f(tau.x_axis.x + tau.y_axis.y + tau_extra);
         let extra = oldroyd_b::extra_rate(eta_p, lambda, k_extra, tau_extra, f);
-        match self.law {
-            Law::Giesekus { alpha } => {
-                (self.plane_rate(k, tau, f), extra + giesekus::extra_mobility(alpha, eta_p, tau_extra))
-            }
-            _ => (self.plane_rate(k, tau, f), extra),
-        }
+        let extra = match self.law {
+            Law::Giesekus { alpha } => extra + giesekus::extra_mobility(alpha, eta_p, tau_extra),
+            _ => extra,
+        };
+        (self.plane_rate(k, tau, f), extra)
     }
 
     /// Whether τ_zz of a planar flow stays zero, so that [`Rheology::plane_stress_rate`] is the

@@ -23,7 +23,6 @@ use multiversion::multiversion;
 /// areas and reflected τ, and every fluid particle gets its hoop force.
 pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidState, s: &mut Scratch) {
     let eos = params.eos;
-    let art = params.artificial_stress;
     let layout = s.images.layout(params, s.n_fluid);
     let (neighbours, kern, sums, mu) = (&s.neighbours, &s.kern, &s.sums, &s.mu);
     let wall_values = |n: usize, w: usize| {
@@ -48,7 +47,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         };
         (if den > 0.0 { p / den } else { eos.p_b }, Wall::without_normal_stress(tau))
     };
-    let law = StressLaw { params, active: art.is_active() };
+    let law = StressLaw { params, active: params.artificial_stress.is_active() };
     // The fluid, which is nearly every particle, without the images' lookups.
     let fluid_stress = |n: usize| {
         let rho = state.rho[n];
@@ -107,8 +106,7 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         let runs = leaves(&mut s.sigma_rho2).zip(s.art.chunks_mut(LEAF));
         team.for_each(runs, |((n0, sigma_rho2), r)| {
             for (n, (sigma_rho2, r)) in (n0..).zip(sigma_rho2.iter_mut().zip(r)) {
-                let (sigma, tensor, _, _) =
-                    if n < layout.n_fluid { fluid_stress(n) } else { image_stress(n) };
+                let (sigma, tensor, _, _) = stress(n);
                 *sigma_rho2 = sigma;
                 if law.active {
                     *r = tensor;
