@@ -9,10 +9,11 @@
 #        scripts/round_drop_ensemble.sh sensitivity WI ...      Oldroyd-B at Wi, r0 = 2e-4 m: the
 #          shipped settings, the artificial stress's coefficient halved, its pair weight switched,
 #          the artificial viscosity halved and off, no artificial stress, a slip length of 1 mm
-#        (MEMBERS=4, R0S, VARIANTS, OUT=target/round-ensemble, BIN=target/release/ptt-sph)
+#        (MEMBERS=4, R0S, VARIANTS, OUT=target/round-ensemble, BIN=target/release/ptt-sph,
+#         SETS_ALL: KEY=VALUE pairs for every run, e.g. discretisation.smoothing=uniform)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage() { sed -n '7,13s/^# \{0,1\}//p' "$0" >&2; exit 2; }
+usage() { sed -n '7,14s/^# \{0,1\}//p' "$0" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 case $1 in convergence | sensitivity) ;; *) usage ;; esac
 study=$1
@@ -36,7 +37,7 @@ source scripts/round_drop_runs.sh
 run() { # directory member KEY=VALUE...
     local dir=$1 k=$2
     shift 2
-    round_drop_run "$dir/$k" "drop.centre=[0.0, 0.040000000$k]" "$@"
+    round_drop_run "$dir/$k" "drop.centre=[0.0, 0.040000000$k]" ${SETS_ALL:-} "$@"
 }
 jobs=()
 for name in "$@"; do

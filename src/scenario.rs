@@ -66,6 +66,7 @@ fn numerics(case: &Case) -> Params {
     Params {
         spacing: r0,
         kernel: Quintic::new(case.smoothing_length()),
+        smoothing: case.discretisation().smoothing,
         eos: Eos { c: phys.sound_speed, rho0: case.fluid().density, p_b: phys.background_pressure },
         rheology: case.rheology(),
         body_force: DVec2::from(phys.body_force),

@@ -26,6 +26,8 @@ fn invalid_values_exit_2_and_name_the_key() {
         ("model.constitutive=maxwell", "constitutive"),
         ("artificial_stress.form=magic", "form"),
         ("artificial_stress.pair_weight=all", "pair_weight"),
+        ("discretisation.smoothing=local", "discretisation.smoothing"), // a planar channel
+        ("discretisation.smoothing=adaptive", "smoothing"),
         ("model.colour=3", "colour"),
         ("model.beta=\"high\"", "beta"),
         ("channel.length=0.05", "channel.length"),

@@ -14,8 +14,8 @@ use crate::check::invalid;
 use crate::flow::Flow;
 use crate::models::Rheology;
 pub use crate::models::{Constitutive, ModelFile};
-use crate::sph::Real;
 pub use crate::sph::WallStress;
+use crate::sph::{Real, Smoothing};
 use file::{CaseFile, apply_override};
 use glam::DVec2;
 pub use physics::{Physics, TimeStepLimits};
@@ -346,6 +346,10 @@ impl Case {
         self.discretisation.validate()?;
         let r0 = self.discretisation.spacing;
         self.flow.validate(r0, self.discretisation.support())?;
+        if self.discretisation.smoothing == Smoothing::Local && !self.flow.axisymmetric() {
+            let reason = "`local` follows each ring's plane area: it needs an axisymmetric flow (a round drop or a pipe)";
+            return Err(invalid("discretisation.smoothing", Smoothing::Local, reason));
+        }
         let particles = self.fluid_particles();
         if !particles.is_finite() || particles > MAX_PARTICLES {
             return Err(invalid(

@@ -3,7 +3,7 @@
 
 use crate::check::{CaseError, invalid, non_negative, positive};
 pub use crate::sph::artificial_stress::PairWeight;
-use crate::sph::{Quintic, Real, WallStress};
+use crate::sph::{Quintic, Real, Smoothing, WallStress};
 use serde::{Deserialize, Serialize};
 
 /// `[fluid]`.
@@ -37,6 +37,9 @@ pub struct Discretisation {
     /// Smoothing length h/r₀ (the seed: 0.9).
     #[serde(default = "default_h_ratio")]
     pub h_over_spacing: Real,
+    /// One smoothing length for every pair, or each ring's own (axisymmetric runs).
+    #[serde(default)]
+    pub smoothing: Smoothing,
 }
 
 fn default_h_ratio() -> Real {

@@ -115,10 +115,15 @@ pub(super) fn stresses(team: &Team, params: &Params, mass: Real, state: &FluidSt
         });
     }
     if let Some(axis) = params.axisymmetry {
-        let volume = &s.volume;
+        let (volume, inv_h) = (&s.volume, &s.inv_h);
         team.for_each(leaves(&mut s.inv_w_spacing), |(n0, inv_w)| {
             for (n, inv_w) in (n0..).zip(inv_w) {
-                *inv_w = 1.0 / params.kernel.w(volume[n].sqrt());
+                // W(Δx_i) at the particle's own smoothing length.
+                let w = match inv_h.get(n) {
+                    Some(&inv_h) => params.kernel.w_grad_factor_at(volume[n].sqrt(), inv_h).0,
+                    None => params.kernel.w(volume[n].sqrt()),
+                };
+                *inv_w = 1.0 / w;
             }
         });
         team.for_each(leaves(&mut s.hoop_force), |(i0, force)| {

@@ -4,6 +4,31 @@ use super::Real;
 use glam::DVec2;
 use std::f64::consts::PI;
 
+/// Which smoothing length each pair takes (`discretisation.smoothing` of a case file: `uniform`,
+/// the default, or `local`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Smoothing {
+    /// Every pair h.
+    #[default]
+    Uniform,
+    /// Axisymmetric runs: each ring its own h_i = (h/r₀)·min(r₀, √(μ_i/ρ_i)), which follows its
+    /// plane spacing as the ring moves out and its plane area shrinks (never above h, so the
+    /// neighbour search, the dummies and the images keep their reach); a pair the harmonic mean
+    /// h_ij = 2h_i h_j/(h_i + h_j), so W_ij = W_ji and every pair term stays antisymmetric.
+    Local,
+}
+
+/// The case file's word for the smoothing.
+impl std::fmt::Display for Smoothing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Smoothing::Uniform => "uniform",
+            Smoothing::Local => "local",
+        })
+    }
+}
+
 /// The quintic spline W(r, h) and its radial derivative.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quintic {
@@ -43,7 +68,12 @@ impl Quintic {
     /// cloud the branches on q mispredict and cost more than the arithmetic they skip.
     #[inline]
     pub fn w_dw(&self, r: Real) -> (Real, Real) {
-        let q = r * self.inv_h;
+        Self::shape(r * self.inv_h, self.norm, self.inv_h)
+    }
+
+    /// (W, dW/dr) at q = r/h of a kernel with α_2D `norm` and 1/h `inv_h`.
+    #[inline(always)]
+    fn shape(q: Real, norm: Real, inv_h: Real) -> (Real, Real) {
         let (mut w, mut dw) = (0.0, 0.0);
         for (a, cw, cd) in [(3.0, 1.0, -5.0), (2.0, -6.0, 30.0), (1.0, 15.0, -75.0)] {
             let t = Real::max(a - q, 0.0);
@@ -51,12 +81,20 @@ impl Quintic {
             w += cw * t4 * t;
             dw += cd * t4;
         }
-        (self.norm * w, self.norm * self.inv_h * dw)
+        (norm * w, norm * inv_h * dw)
     }
 
     /// ∇_i W_ij = dW/dr · x_ij / r, with x_ij = x_i − x_j and r = |x_ij| (zero at r = 0).
     pub fn grad(&self, x_ij: DVec2, r: Real) -> DVec2 {
         x_ij * self.w_grad_factor(r).1
+    }
+
+    /// (W, (dW/dr)/r) of this kernel's shape at the smoothing length 1/`inv_h` (a pair's own h_ij).
+    #[inline]
+    pub fn w_grad_factor_at(&self, r: Real, inv_h: Real) -> (Real, Real) {
+        let scale = inv_h * self.h;
+        let (w, dw) = Self::shape(r * inv_h, self.norm * scale * scale, inv_h);
+        (w, if r > 0.0 { dw / r } else { 0.0 })
     }
 
     /// (W, (dW/dr)/r), the second 0 at r = 0: ∇_i W_ij = x_ij · (dW/dr)/r. Branch-free, so that a
@@ -124,6 +162,23 @@ mod tests {
         assert_eq!(k.w(3.0 * h), 0.0);
         assert_eq!(k.dw_dr(3.0 * h + 1e-12), 0.0);
         assert!((k.w(1.0) / k.w(0.0) - 0.313876).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_pairs_own_smoothing_length_gives_that_kernel() {
+        // W and (dW/dr)/r at 1/h_ij from a kernel of another h equal those of the kernel of h_ij,
+        // to 1e-14 relative, over the whole support.
+        let k = Quintic::new(0.9);
+        for h in [0.45, 0.63, 0.9] {
+            let own = Quintic::new(h);
+            for i in 0..=310 {
+                let r = i as Real * 0.01 * h;
+                let (at, exact) = (k.w_grad_factor_at(r, 1.0 / h), own.w_grad_factor(r));
+                let close = |a: Real, b: Real, scale: Real| (a - b).abs() <= 1e-14 * scale;
+                let (w0, f0) = own.w_grad_factor(0.5 * h);
+                assert!(close(at.0, exact.0, w0) && close(at.1, exact.1, f0.abs()), "h = {h}, r = {r}");
+            }
+        }
     }
 
     #[test]

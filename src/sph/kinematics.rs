@@ -5,6 +5,7 @@
 use super::Real;
 use super::axisymmetric::{Axisymmetry, DeviatorForm};
 use super::equations;
+use super::kernel::Smoothing;
 use super::neighbours::{NeighbourList, delta};
 use super::params::Params;
 use super::scratch::{PairKernel, PairSums, Scratch};
@@ -21,27 +22,32 @@ const LANES: usize = 8;
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
 /// Axisymmetric runs take the plane masses μ_j for m_j and add the hoop part −ρ_i v_r/r to S9.
 pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scratch) {
-    let (neighbours, x, v, rho, volume, mu) = (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume, &s.mu);
+    let (neighbours, x, v, rho, volume, mu, inv_h) =
+        (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume, &s.mu, &s.inv_h);
     let h = params.kernel.h;
     let (two_alpha_c_h, eps_h2) = (2.0 * params.artificial_viscosity * params.eos.c * h, 0.01 * h * h);
     let n_fluid = s.n_fluid;
-    let pairs = Pairs { params, mass, n_fluid, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 };
+    let pairs =
+        Pairs { params, mass, n_fluid, neighbours, x, v, rho, volume, mu, inv_h, two_alpha_c_h, eps_h2 };
     let viscous = two_alpha_c_h > 0.0;
     s.kern.resize(neighbours.pairs.len(), PairKernel::default());
     s.sums.resize(neighbours.n_targets(), PairSums::default());
+    let local = params.smoothing == Smoothing::Local;
     // One instance of the pass per combination, chosen once, not per particle.
     let (kern, sums) = (&mut s.kern, &mut s.sums);
     match (viscous, params.axisymmetry) {
-        (true, None) => pass::<true, false>(team, &pairs, None, kern, sums),
-        (false, None) => pass::<false, false>(team, &pairs, None, kern, sums),
-        (true, Some(axis)) => pass::<true, true>(team, &pairs, Some(axis), kern, sums),
-        (false, Some(axis)) => pass::<false, true>(team, &pairs, Some(axis), kern, sums),
+        (true, None) => pass::<true, false, false>(team, &pairs, None, kern, sums),
+        (false, None) => pass::<false, false, false>(team, &pairs, None, kern, sums),
+        (true, Some(axis)) if local => pass::<true, true, true>(team, &pairs, Some(axis), kern, sums),
+        (false, Some(axis)) if local => pass::<false, true, true>(team, &pairs, Some(axis), kern, sums),
+        (true, Some(axis)) => pass::<true, true, false>(team, &pairs, Some(axis), kern, sums),
+        (false, Some(axis)) => pass::<false, true, false>(team, &pairs, Some(axis), kern, sums),
     }
 }
 
 /// The pass over every target with its kernel values into `kern`, and the hoop part of continuity
 /// in an axisymmetric run.
-fn pass<const VISCOUS: bool, const AXISYMMETRIC: bool>(
+fn pass<const VISCOUS: bool, const AXISYMMETRIC: bool, const LOCAL: bool>(
     team: &Team,
     pairs: &Pairs,
     axis: Option<Axisymmetry>,
@@ -49,7 +55,7 @@ fn pass<const VISCOUS: bool, const AXISYMMETRIC: bool>(
     sums: &mut [PairSums],
 ) {
     fill_ranges(team, kern, &pairs.neighbours.start, sums, |i, out, sums| {
-        *sums = kinematics_of::<VISCOUS, AXISYMMETRIC>(i, pairs, out);
+        *sums = kinematics_of::<VISCOUS, AXISYMMETRIC, LOCAL>(i, pairs, out);
         if let Some(axis) = axis {
             *sums = hoop_continuity(i, pairs.n_fluid, pairs, axis, *sums);
         }
@@ -86,6 +92,8 @@ struct Pairs<'a> {
     volume: &'a [Real],
     /// Plane masses μ_j (axisymmetric runs).
     mu: &'a [Real],
+    /// 1/h_j (a local smoothing length only).
+    inv_h: &'a [Real],
     /// 2αch.
     two_alpha_c_h: Real,
     /// 0.01h².
@@ -96,13 +104,14 @@ struct Pairs<'a> {
 /// at run time), which packs four lanes where baseline x86-64 packs two; there is no fused
 /// multiply-add without `mul_add`, so both versions give the same numbers.
 #[multiversion(targets("x86_64+avx2+fma"))]
-fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
+fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool, const LOCAL: bool>(
     i: usize,
     pairs: &Pairs,
     out: &mut [PairKernel],
 ) -> PairSums {
-    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, mu, two_alpha_c_h, eps_h2 } =
+    let Pairs { params, mass, n_fluid: nf, neighbours, x, v, rho, volume, mu, inv_h, two_alpha_c_h, eps_h2 } =
         *pairs;
+    let (inv_h_i, two_alpha_c) = if LOCAL { (inv_h[i], two_alpha_c_h / params.kernel.h) } else { (0.0, 0.0) };
     let (kernel, periodic) = (params.kernel, params.periodic);
     let conserving = params.axisymmetry.filter(|a| AXISYMMETRIC && a.deviator == DeviatorForm::Conserving);
     let inv_radius_i = conserving.map_or(0.0, |a| 1.0 / a.regularised_radius(x[i]));
@@ -113,20 +122,34 @@ fn kinematics_of<const VISCOUS: bool, const AXISYMMETRIC: bool>(
     // order.
     for (block, js) in out.chunks_mut(LANES).zip(neighbours.of(i).chunks(LANES)) {
         let (mut dx, mut dy, mut rho_j) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let mut inv_h_ij = [1.0; LANES];
         for (n, &j) in js.iter().enumerate() {
             let d = delta(periodic, x[i], x[j as usize]);
             (dx[n], dy[n]) = (d.x, d.y);
             if VISCOUS {
                 rho_j[n] = rho[j as usize];
             }
+            if LOCAL {
+                // 1/h_ij = (1/h_i + 1/h_j)/2: h_ij the harmonic mean, the same from either side.
+                inv_h_ij[n] = 0.5 * (inv_h_i + inv_h[j as usize]);
+            }
         }
         let (mut r, mut w, mut f, mut q) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
         for n in 0..LANES {
             let r2 = dx[n] * dx[n] + dy[n] * dy[n];
             r[n] = r2.sqrt();
-            (w[n], f[n]) = kernel.w_grad_factor(r[n]);
-            if VISCOUS {
-                q[n] = two_alpha_c_h / ((r2 + eps_h2) * (rho_i + rho_j[n])); // −Π_ij / min(v_ij·x_ij, 0)
+            if LOCAL {
+                (w[n], f[n]) = kernel.w_grad_factor_at(r[n], inv_h_ij[n]);
+                if VISCOUS {
+                    // Π_ij with h_ij: 2αch_ij/((r² + 0.01h_ij²)ρ̄) = 2αc/h_ij / ((r²/h_ij² + 0.01)ρ̄).
+                    let s = inv_h_ij[n] * inv_h_ij[n];
+                    q[n] = two_alpha_c * inv_h_ij[n] / ((r2 * s + 0.01) * (rho_i + rho_j[n]));
+                }
+            } else {
+                (w[n], f[n]) = kernel.w_grad_factor(r[n]);
+                if VISCOUS {
+                    q[n] = two_alpha_c_h / ((r2 + eps_h2) * (rho_i + rho_j[n])); // −Π_ij / min(v_ij·x_ij, 0)
+                }
             }
         }
         for (n, (pair, &j)) in block.iter_mut().zip(js).enumerate() {

@@ -6,6 +6,7 @@
 
 use super::Real;
 use super::axisymmetric::{Axisymmetry, DeviatorForm};
+use super::kernel::Smoothing;
 use super::neighbours::delta;
 use super::params::Params;
 use super::scratch::{Images, LEAF, PairSums, Scratch, leaves};
@@ -279,6 +280,16 @@ pub(super) fn assemble(team: &Team, params: &Params, mass: Real, state: &FluidSt
     s.sigma_rho2.resize(n, DMat2::ZERO);
     s.art.resize(n, DMat2::ZERO);
     s.inv_w_spacing.resize(if axis.is_some() { n } else { 0 }, 0.0);
+    let local = axis.is_some() && params.smoothing == Smoothing::Local;
+    s.inv_h.resize(if local { n } else { 0 }, 0.0);
+    if local {
+        let (inv_h0, r0, volume) = (1.0 / params.kernel.h, params.spacing, &s.volume);
+        team.for_each(leaves(&mut s.inv_h), |(n0, inv_h)| {
+            for (n, inv_h) in (n0..).zip(inv_h) {
+                *inv_h = inv_h0 * Real::max(1.0, r0 / volume[n].sqrt());
+            }
+        });
+    }
 }
 
 /// Navier slip (ℓ > 0): every wall dummy moves along its wall at the Shepard average, over its fluid

@@ -39,7 +39,7 @@ pub use artificial_stress::ArtificialStress;
 pub use axisymmetric::{Axisymmetry, DeviatorForm};
 pub use eos::Eos;
 pub use guard::{Divergence, Guard, Quantity};
-pub use kernel::Quintic;
+pub use kernel::{Quintic, Smoothing};
 pub use layout::Image;
 pub use neighbours::PeriodicX;
 pub use params::{Params, WallStress};

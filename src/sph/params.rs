@@ -5,7 +5,7 @@ use super::artificial_stress::{ArtificialStress, PairWeight};
 use super::axisymmetric::Axisymmetry;
 use super::eos::Eos;
 use super::guard::Guard;
-use super::kernel::Quintic;
+use super::kernel::{Quintic, Smoothing};
 use super::neighbours::PeriodicX;
 use super::walls::Wall;
 use crate::models::Rheology;
@@ -17,6 +17,8 @@ pub struct Params {
     /// Initial particle spacing r₀ [m].
     pub spacing: Real,
     pub kernel: Quintic,
+    /// Whether the pairs take h or their own h_ij (axisymmetric runs only).
+    pub smoothing: Smoothing,
     pub eos: Eos,
     pub rheology: Rheology,
     /// Body force per unit mass F [m/s²].

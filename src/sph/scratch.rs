@@ -37,6 +37,8 @@ pub(super) struct Scratch {
     pub volume: Vec<Real>,
     /// Plane mass μ of every particle (axisymmetric runs only; planar ones use the one mass).
     pub mu: Vec<Real>,
+    /// 1/h_i of every particle (axisymmetric runs with a local smoothing length only).
+    pub inv_h: Vec<Real>,
     /// σ/ρ² of every particle (the pair term of S10).
     pub sigma_rho2: Vec<DMat2>,
     /// The artificial stress tensor R of every particle.
