@@ -22,7 +22,7 @@ fn main() {
     .map(String::from);
     let case = Case::load(Path::new("cases/drop_axisymmetric.toml"), &sets).expect("a valid case");
     let r0 = case.discretisation().spacing;
-    let eta = ptt_sph::scenario::build(&case).params.rheology.solvent_viscosity(glam::DMat2::ZERO, 0.0);
+    let eta = case.rheology().solvent_viscosity(glam::DMat2::ZERO, 0.0);
     println!("η = {eta} Pa·s, r₀ = {r0} m");
     for form in [DeviatorForm::Hoop, DeviatorForm::Conserving] {
         let pressure = radial_accelerations(&case, form, |s, _| {
@@ -36,7 +36,7 @@ fn main() {
             for (v, x) in s.state.v.iter_mut().zip(&s.state.x) {
                 *v = DVec2::new(x.x, -2.0 * (x.y - mid));
             }
-            s.params.eos.rho0 * r0 / s.params.rheology.solvent_viscosity(glam::DMat2::ZERO, 0.0)
+            s.params.eos.rho0 * r0 / eta
         });
         println!("{form:?} form, uniform p′:        {}", row(&pressure, r0));
         println!("{form:?} form, uniaxial stretching: {}", row(&stretching, r0));

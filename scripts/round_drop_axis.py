@@ -94,6 +94,6 @@ if __name__ == "__main__":
         sys.exit(__doc__)
     mode, run, r0, rest = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4:]
     if mode == "pairs":
-        pairs(run, r0, *(float(rest[0]),) if rest else (), *(int(x) for x in rest[1:2]))
+        pairs(run, r0, *[cast(x) for cast, x in zip((float, int), rest)])
     else:
-        bands(run, r0, *(int(x) for x in rest[:1]))
+        bands(run, r0, *[int(x) for x in rest[:1]])

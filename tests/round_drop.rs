@@ -144,16 +144,18 @@ fn a_stressed_drop_does_not_push_itself_along_the_axis() {
     // 1e-12 of Σ M_i |v_z| after 20 steps; the pipe's hoop form, given the same drop, pushes it
     // (more than 10 % of Σ M_i |v_z|).
     use ptt_sph::sph::DeviatorForm;
-    let axial_momentum = |deviator: DeviatorForm, sets: &[&str]| {
-        let base = ["discretisation.spacing=7.5e-4", "drop.diameter=0.006", "drop.gravity=0"];
-        let c = case(&[&base[..], sets].concat());
+    // `local`: each ring's own smoothing length, on rings whose densities (and so h_i) differ.
+    let axial_momentum = |deviator: DeviatorForm, local: bool| {
+        let smoothing =
+            if local { "discretisation.smoothing=local" } else { "discretisation.smoothing=uniform" };
+        let c = case(&["discretisation.spacing=7.5e-4", "drop.diameter=0.006", "drop.gravity=0", smoothing]);
         let mut solver = ptt_sph::scenario::build(&c);
         if let Some(axis) = solver.params.axisymmetry.as_mut() {
             axis.deviator = deviator;
         }
         let s = &mut solver.state;
         s.v.iter_mut().for_each(|v| *v = glam::DVec2::ZERO);
-        if !sets.is_empty() {
+        if local {
             let rho0 = s.rho[0];
             s.rho
                 .iter_mut()
@@ -170,12 +172,12 @@ fn a_stressed_drop_does_not_push_itself_along_the_axis() {
         assert!(total > 0.0, "the stress moved nothing");
         net.abs() / total
     };
-    let conserving = axial_momentum(DeviatorForm::Conserving, &[]);
+    let conserving = axial_momentum(DeviatorForm::Conserving, false);
     assert!(conserving < 1e-12, "net axial momentum {conserving:e} of Σ M|v_z| (conserving form)");
     // With each ring's own smoothing length (h_ij symmetric), on rings whose densities, and so
     // their plane areas and h_i, differ by up to ±8 %: still within 1e-12.
-    let local = axial_momentum(DeviatorForm::Conserving, &["discretisation.smoothing=local"]);
+    let local = axial_momentum(DeviatorForm::Conserving, true);
     assert!(local < 1e-12, "net axial momentum {local:e} of Σ M|v_z| (local smoothing length)");
-    let hoop = axial_momentum(DeviatorForm::Hoop, &[]);
+    let hoop = axial_momentum(DeviatorForm::Hoop, false);
     assert!(hoop > 0.1, "net axial momentum {hoop:e} of Σ M|v_z| (hoop form)");
 }
