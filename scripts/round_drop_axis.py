@@ -11,8 +11,13 @@ makes it).
   bands RUN R0 [EVERY=4]: in bands of r (0–1.4, 1.4–2.6, 2.6–4 and 4–6 r0, above z = 1 r0) the
       number of rings and their median τ_rr, τ_θθ and v_r/r. Near the axis the continuum has
       τ_rr = τ_θθ and a v_r/r that varies smoothly from band to band.
+  columns RUN R0 [EVERY=4]: the first five columns of the starting lattice (rings that started at
+      r = 0.5, 1.5, … 4.5 r0), followed: per column the median r of its rings between z = 1 and
+      12 r0, as a multiple of the first column's, and their median τ_θθ/τ_rr; and how many rings
+      of the first column have their nearest fluid neighbour closer than 0.25 r0 in that column
+      too. A velocity linear in r near the axis keeps the ratios 1 : 3 : 5 : 7 : 9.
 
-Usage: target/venv/bin/python scripts/round_drop_axis.py pairs|bands RUN R0 [...]
+Usage: target/venv/bin/python scripts/round_drop_axis.py pairs|bands|columns RUN R0 [...]
 """
 import glob
 import sys
@@ -89,11 +94,38 @@ def bands(run, r0, every=4):
         print(f"| {t:.4f} | " + " | ".join(cells) + " |")
 
 
+def columns(run, r0, every=4):
+    every_frame = frames(run, r0, 1)
+    _, start = next(every_frame)
+    column = np.rint(start["r"] - 0.5).astype(int)  # the fluid keeps its order from frame to frame
+    print("| t [s] | " + " | ".join(f"column {k + 1}: r/r0 (× r_1), τ_θθ/τ_rr" for k in range(5))
+          + " | column 1: rings paired within it |")
+    print("| --- |" + " --- |" * 6)
+    for n, (t, f) in enumerate(every_frame, start=1):
+        ring = (f["z"] > 1) & (f["z"] < 12)
+        if n % every or f["z"].min() > 1:
+            continue  # before the impact
+        r_first = np.median(f["r"][ring & (column == 0)])
+        cells = []
+        for k in range(5):
+            c = ring & (column == k)
+            r = np.median(f["r"][c])
+            tau_rr, tau_tt = np.median(f["tau_rr"][c]), np.median(f["tau_tt"][c])
+            ratio = f"{tau_tt / tau_rr:.2f}" if tau_rr != 0 else "—"
+            cells.append(f"{r:.2f} ({r / r_first:.2f}), {ratio}")
+        x = np.c_[f["r"], f["z"]]
+        j = nearest(x)
+        first = np.flatnonzero(ring & (column == 0))
+        close = np.hypot(*(x[j[first]] - x[first]).T) < 0.25
+        paired = (close & (column[j[first]] == 0)).sum()
+        print(f"| {t:.4f} | " + " | ".join(cells) + f" | {paired} of {len(first)} |")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) < 4 or sys.argv[1] not in ("pairs", "bands"):
+    if len(sys.argv) < 4 or sys.argv[1] not in ("pairs", "bands", "columns"):
         sys.exit(__doc__)
     mode, run, r0, rest = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4:]
     if mode == "pairs":
         pairs(run, r0, *[cast(x) for cast, x in zip((float, int), rest)])
     else:
-        bands(run, r0, *[int(x) for x in rest[:1]])
+        {"bands": bands, "columns": columns}[mode](run, r0, *[int(x) for x in rest[:1]])

@@ -7,13 +7,14 @@
 # Usage: scripts/round_drop_ensemble.sh convergence MODEL ...   MODEL: ob1 ob2 ob4 ptt25 ptt50,
 #          at each r0 of R0S (default 4e-4 2.5e-4 1.6e-4 m)
 #        scripts/round_drop_ensemble.sh sensitivity WI ...      Oldroyd-B at Wi, r0 = 2e-4 m: the
-#          shipped settings, the artificial stress's coefficient halved, its pair weight switched,
-#          the artificial viscosity halved and off, no artificial stress, a slip length of 1 mm
+#          shipped settings, the artificial stress's coefficient halved, its pair weight switched
+#          (excess; the variant seed switches back where SETS_ALL sets excess), the artificial
+#          viscosity halved and off, no artificial stress, a slip length of 1 mm
 #        (MEMBERS=4, R0S, VARIANTS, OUT=target/round-ensemble, BIN=target/release/ptt-sph,
 #         SETS_ALL: KEY=VALUE pairs for every run, e.g. discretisation.smoothing=uniform)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage() { sed -n '7,14s/^# \{0,1\}//p' "$0" >&2; exit 2; }
+usage() { sed -n '7,15s/^# \{0,1\}//p' "$0" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 case $1 in convergence | sensitivity) ;; *) usage ;; esac
 study=$1
@@ -29,7 +30,8 @@ declare -A SETS=(
     [ptt25]="model.constitutive=ptt-linear model.epsilon=0.25"
     [ptt50]="model.constitutive=ptt-linear model.epsilon=0.5"
     [shipped]="" [coefficient_half]="artificial_stress.coefficient=0.3"
-    [excess]="artificial_stress.pair_weight=excess" [alpha_half]="fluid.artificial_viscosity=0.05"
+    [excess]="artificial_stress.pair_weight=excess" [seed]="artificial_stress.pair_weight=seed"
+    [alpha_half]="fluid.artificial_viscosity=0.05"
     [alpha_zero]="fluid.artificial_viscosity=0" [none]="artificial_stress.form=none"
     [slip]="walls.slip_length=1e-3"
 )
