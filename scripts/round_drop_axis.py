@@ -95,16 +95,16 @@ def bands(run, r0, every=4):
 
 
 def columns(run, r0, every=4):
-    every_frame = frames(run, r0, 1)
-    _, start = next(every_frame)
+    frame = frames(run, r0, every)
+    _, start = next(frame)
     column = np.rint(start["r"] - 0.5).astype(int)  # the fluid keeps its order from frame to frame
     print("| t [s] | " + " | ".join(f"column {k + 1}: r/r0 (× r_1), τ_θθ/τ_rr" for k in range(5))
           + " | column 1: rings paired within it |")
     print("| --- |" + " --- |" * 6)
-    for n, (t, f) in enumerate(every_frame, start=1):
-        ring = (f["z"] > 1) & (f["z"] < 12)
-        if n % every or f["z"].min() > 1:
+    for t, f in frame:
+        if f["z"].min() > 1:
             continue  # before the impact
+        ring = (f["z"] > 1) & (f["z"] < 12)
         r_first = np.median(f["r"][ring & (column == 0)])
         cells = []
         for k in range(5):
