@@ -9,12 +9,13 @@
 #        scripts/round_drop_ensemble.sh sensitivity WI ...      Oldroyd-B at Wi, r0 = 2e-4 m: the
 #          shipped settings, the artificial stress's coefficient halved, its pair weight switched
 #          (excess; the variant seed switches back where SETS_ALL sets excess), the artificial
-#          viscosity halved and off, no artificial stress, a slip length of 1 mm
+#          viscosity halved and off, no artificial stress, a slip length of 1 mm (and the variant
+#          diffusion: fluid.density_diffusion=0.1)
 #        (MEMBERS=4, R0S, VARIANTS, OUT=target/round-ensemble, BIN=target/release/ptt-sph,
 #         SETS_ALL: KEY=VALUE pairs for every run, e.g. discretisation.smoothing=uniform)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-usage() { sed -n '7,15s/^# \{0,1\}//p' "$0" >&2; exit 2; }
+usage() { sed -n '7,16s/^# \{0,1\}//p' "$0" >&2; exit 2; }
 [ $# -ge 2 ] || usage
 case $1 in convergence | sensitivity) ;; *) usage ;; esac
 study=$1
@@ -33,7 +34,7 @@ declare -A SETS=(
     [excess]="artificial_stress.pair_weight=excess" [seed]="artificial_stress.pair_weight=seed"
     [alpha_half]="fluid.artificial_viscosity=0.05"
     [alpha_zero]="fluid.artificial_viscosity=0" [none]="artificial_stress.form=none"
-    [slip]="walls.slip_length=1e-3"
+    [slip]="walls.slip_length=1e-3" [diffusion]="fluid.density_diffusion=0.1"
 )
 source scripts/round_drop_runs.sh
 run() { # directory member KEY=VALUE...

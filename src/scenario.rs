@@ -73,6 +73,7 @@ fn numerics(case: &Case) -> Params {
         artificial_stress: case.artificial_stress().solver_form(),
         pair_weight: case.artificial_stress().pair_weight,
         artificial_viscosity: case.physics().artificial_viscosity,
+        density_diffusion: case.physics().density_diffusion,
         periodic: None,
         axisymmetry: None,
         walls: Vec::new(),

@@ -18,6 +18,7 @@ fn keys() -> impl Strategy<Value = String> {
         "fluid.sound_speed",
         "fluid.background_pressure",
         "fluid.artificial_viscosity",
+        "fluid.density_diffusion",
         "drop.diameter",
         "drop.centre",
         "drop.velocity",

@@ -32,6 +32,7 @@ fn invalid_values_exit_2_and_name_the_key() {
         ("model.beta=\"high\"", "beta"),
         ("channel.length=0.05", "channel.length"),
         ("fluid.artificial_viscosity=-0.1", "fluid.artificial_viscosity"),
+        ("fluid.density_diffusion=2", "fluid.density_diffusion"),
         ("output.view=[0.0, 0.0, -1.0, 1.0]", "output.view"),
         ("output.view=[0.0, 0.0, 1.0]", "view"),
     ];

@@ -181,3 +181,50 @@ fn a_stressed_drop_does_not_push_itself_along_the_axis() {
     let hoop = axial_momentum(DeviatorForm::Hoop, false);
     assert!(hoop > 0.1, "net axial momentum {hoop:e} of Σ M|v_z| (hoop form)");
 }
+
+#[test]
+fn the_density_diffusion_damps_particle_scale_density_noise() {
+    // A small round drop at rest without gravity (158 rings), its densities given a ±0.5 %
+    // particle-scale pattern (a fixed pseudo-random sign per ring): after 60 steps (about 13 r₀/c)
+    // the spread of ρ about its mean falls below 20 % of its start with `fluid.density_diffusion` =
+    // 0.1 (0.136 measured), while without it the noise only turns into sound (above 50 %; 0.616).
+    // Total ring mass is exact either way, and the run with the term is the same on 1 and 2 threads.
+    let run = |delta: &str, threads: usize| {
+        let sets = [
+            "discretisation.spacing=5e-4",
+            "drop.diameter=0.01",
+            "drop.gravity=0",
+            "fluid.artificial_viscosity=0",
+            delta,
+        ];
+        let c = case(&sets);
+        let mut solver = ptt_sph::scenario::build(&c);
+        let s = &mut solver.state;
+        s.v.iter_mut().for_each(|v| *v = glam::DVec2::ZERO);
+        let rho0 = s.rho[0];
+        for (i, rho) in s.rho.iter_mut().enumerate() {
+            let sign = if (i * 2_654_435_761) % 7 < 3 { 1.0 } else { -1.0 };
+            *rho = rho0 * (1.0 + 0.005 * sign);
+        }
+        let spread = |rho: &[Real]| {
+            let mean = rho.iter().sum::<Real>() / rho.len() as Real;
+            (rho.iter().map(|r| (r - mean).powi(2)).sum::<Real>() / rho.len() as Real).sqrt()
+        };
+        let start = spread(&solver.state.rho);
+        let mass = solver.total_mass();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+        pool.install(|| {
+            for _ in 0..60 {
+                solver.advance().expect("stable");
+            }
+        });
+        assert_eq!(solver.total_mass(), mass);
+        (spread(&solver.state.rho) / start, solver.state)
+    };
+    let (damped, one) = run("fluid.density_diffusion=0.1", 1);
+    let (ringing, _) = run("fluid.density_diffusion=0", 1);
+    assert!(damped < 0.2, "with the term the noise keeps {damped} of its spread");
+    assert!(ringing > 0.5, "without it {ringing}");
+    let (_, two) = run("fluid.density_diffusion=0.1", 2);
+    assert!(one == two, "1 and 2 threads differ");
+}

@@ -31,6 +31,8 @@ pub struct Physics {
     pub background_pressure: Real,
     /// Artificial viscosity α (Monaghan 1992; 0 unless the case gives one).
     pub artificial_viscosity: Real,
+    /// Density diffusion δ (Molteni & Colagrossi 2009; 0 unless the case gives one).
+    pub density_diffusion: Real,
     /// Largest speed expected, used by the 1 % criterion [m/s].
     pub expected_max_speed: Real,
     /// Body force per unit mass [m/s²].
@@ -86,6 +88,7 @@ impl Physics {
             sound_speed: c,
             background_pressure: p_b,
             artificial_viscosity: fluid.artificial_viscosity.unwrap_or(0.0),
+            density_diffusion: fluid.density_diffusion.unwrap_or(0.0),
             expected_max_speed: v_max,
             body_force: force,
         }

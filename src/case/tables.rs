@@ -26,6 +26,11 @@ pub struct Fluid {
     /// the weakly compressible fluid; its shear viscosity ≈ αch/8 vanishes with h.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub artificial_viscosity: Option<Real>,
+    /// Molteni & Colagrossi's density diffusion δ (0 = none, the default; 0.1 is usual): the
+    /// continuity equation gains δhc times a discrete ∇²ρ, which damps the particle-scale
+    /// pressure noise of the weakly compressible fluid.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density_diffusion: Option<Real>,
 }
 
 /// `[channel]`: planar Poiseuille start-up between walls at y = 0 and y = height, periodic in x.
@@ -208,6 +213,11 @@ impl Fluid {
         }
         if let Some(alpha) = self.artificial_viscosity {
             non_negative("fluid.artificial_viscosity", alpha, "must be ≥ 0")?;
+        }
+        if let Some(delta) = self.density_diffusion
+            && !(0.0..=1.0).contains(&delta)
+        {
+            return Err(invalid("fluid.density_diffusion", delta, "must lie in [0, 1] (0.1 is usual)"));
         }
         Ok(())
     }

@@ -42,6 +42,14 @@ pub fn artificial_viscosity(q: Real, v_ji: DVec2, x_ij: DVec2) -> Real {
     q * (-v_ji).dot(x_ij).min(0.0)
 }
 
+/// The diffusive term of Molteni & Colagrossi (2009, not in the seed), one neighbour's part of
+/// D_i = δhc Σ_j 2(ρ_j − ρ_i) (x_ji · ∇_i W_ij)/|x_ji|² V_j, added to Dρ_i/Dt: with `x_ij` =
+/// x_i − x_j and `volume_j` = V_j, before the factor δhc. A discrete ∇²ρ, zero in a uniform density.
+#[inline(always)]
+pub fn density_diffusion(rho_i: Real, rho_j: Real, x_ij: DVec2, volume_j: Real, grad_w: DVec2) -> Real {
+    -2.0 * (rho_j - rho_i) * x_ij.dot(grad_w) / x_ij.length_squared() * volume_j
+}
+
 /// S13, the Shepard weight of fluid neighbour j in a wall dummy's value A_w = Σ_j V_j A_j W_wj /
 /// Σ_j V_j W_wj, with V_j = m_j/ρ_j.
 #[inline(always)]
@@ -65,6 +73,40 @@ mod tests {
         assert!(artificial_viscosity(1.0, x_ij, x_ij) < 0.0);
         assert_eq!(artificial_viscosity(1.0, -x_ij, x_ij), 0.0);
         assert_eq!(shepard_weight(2.0, 4.0, 3.0), 1.5);
+    }
+
+    #[test]
+    fn density_diffusion_is_a_laplacian_that_conserves_pairwise() {
+        // On a square lattice of spacing 1 (V_j = 1, h = 0.9) about particle i at the origin: a
+        // uniform or linear ρ gives zero, by symmetry exactly; ρ = a|x|² gives ∇²ρ = 4a within 1 %.
+        let kernel = super::super::kernel::Quintic::new(0.9);
+        let reach = kernel.radius().ceil() as i32;
+        let sum = |rho: &dyn Fn(DVec2) -> Real| {
+            let mut d = 0.0;
+            for (ix, iy) in (-reach..=reach).flat_map(|ix| (-reach..=reach).map(move |iy| (ix, iy))) {
+                let x_j = DVec2::new(ix as Real, iy as Real);
+                if x_j != DVec2::ZERO {
+                    let grad_w = kernel.grad(-x_j, x_j.length());
+                    d += density_diffusion(rho(DVec2::ZERO), rho(x_j), -x_j, 1.0, grad_w);
+                }
+            }
+            d
+        };
+        assert!(sum(&|_| 1000.0).abs() < 1e-12);
+        assert!(sum(&|x| 1000.0 + 3.0 * x.x - 2.0 * x.y).abs() < 1e-12);
+        let a = 0.7;
+        let laplacian = sum(&|x| 1000.0 + a * x.length_squared());
+        assert!((laplacian / (4.0 * a) - 1.0).abs() < 0.01, "∇²ρ = {laplacian}, exact {}", 4.0 * a);
+        // A pair exchanges density volume-weighted: V_i D_ij + V_j D_ji = 0, so the fluid's Σ_i V_i D_i
+        // is zero whatever the arrangement.
+        let (x_ij, rho_i, rho_j, v_i, v_j) = (DVec2::new(0.31, -0.77), 1003.0, 998.5, 0.8, 1.3);
+        let grad_w = kernel.grad(x_ij, x_ij.length());
+        let (d_ij, d_ji) = (
+            density_diffusion(rho_i, rho_j, x_ij, v_j, grad_w),
+            density_diffusion(rho_j, rho_i, -x_ij, v_i, -grad_w),
+        );
+        assert!(d_ij < 0.0, "a lighter neighbour lowers ρ_i");
+        assert!((v_i * d_ij + v_j * d_ji).abs() < 1e-12 * d_ij.abs());
     }
 
     #[test]

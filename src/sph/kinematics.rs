@@ -1,14 +1,15 @@
 //! The kinematics pass: one loop over the pairs of every fluid and wall particle gives the kernel
 //! values (kept for the force pass), the velocity gradient S12, the continuity equation S9 and the
-//! artificial viscosity's pair sum.
+//! artificial viscosity's pair sum; then, where a case asks for it, the density diffusion.
 
 use super::Real;
 use super::axisymmetric::{Axisymmetry, DeviatorForm};
 use super::equations;
 use super::kernel::Smoothing;
+use super::layout::Origin;
 use super::neighbours::{NeighbourList, delta};
 use super::params::Params;
-use super::scratch::{PairKernel, PairSums, Scratch};
+use super::scratch::{PairKernel, PairSums, Scratch, leaves};
 use crate::team::{Team, fill_ranges};
 use glam::{DMat2, DVec2};
 use multiversion::multiversion;
@@ -43,6 +44,34 @@ pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scrat
         (true, Some(axis)) => pass::<true, true, false>(team, &pairs, Some(axis), kern, sums),
         (false, Some(axis)) => pass::<false, true, false>(team, &pairs, Some(axis), kern, sums),
     }
+}
+
+/// Molteni & Colagrossi's density diffusion (δ > 0, not in the seed): every fluid particle's
+/// Dρ_i/Dt += δh_ij c Σ_j 2(ρ_j − ρ_i)(x_ji · ∇_i W_ij)/|x_ji|² V_j over its fluid and image
+/// neighbours, with the kernel values of the kinematics pass. The wall dummies, held at ρ₀, are left
+/// out (with them a fluid at rest under gravity would be pulled towards ρ₀ at the plate).
+pub(super) fn density_diffusion(team: &Team, params: &Params, s: &mut Scratch) {
+    let layout = s.images.layout(params, s.n_fluid);
+    let dummy: Vec<bool> = (0..s.x.len()).map(|n| matches!(layout.origin(n), Origin::Wall(..))).collect();
+    let (neighbours, kern, x, rho, volume, inv_h) =
+        (&s.neighbours, &s.kern, &s.x, &s.rho, &s.volume, &s.inv_h);
+    let (delta_c, h, periodic) = (params.density_diffusion * params.eos.c, params.kernel.h, params.periodic);
+    team.for_each(leaves(&mut s.sums[..s.n_fluid]), |(i0, sums)| {
+        for (i, sums) in (i0..).zip(sums) {
+            let pairs = neighbours.of(i).iter().zip(&kern[neighbours.start[i]..]);
+            let diffusion: Real = pairs
+                .filter(|(j, _)| !dummy[**j as usize])
+                .map(|(&j, pair)| {
+                    let j = j as usize;
+                    // h_ij, the harmonic mean of the pair's own h with a local smoothing length.
+                    let h_ij = if inv_h.is_empty() { h } else { 2.0 / (inv_h[i] + inv_h[j]) };
+                    let x_ij = delta(periodic, x[i], x[j]);
+                    h_ij * equations::density_diffusion(rho[i], rho[j], x_ij, volume[j], pair.grad_w)
+                })
+                .sum();
+            sums.drho += delta_c * diffusion;
+        }
+    });
 }
 
 /// The pass over every target with its kernel values into `kern`, and the hoop part of continuity

@@ -28,6 +28,8 @@ pub struct Params {
     pub pair_weight: PairWeight,
     /// Monaghan's artificial viscosity α (0: none).
     pub artificial_viscosity: Real,
+    /// Molteni & Colagrossi's density diffusion δ (0: none).
+    pub density_diffusion: Real,
     pub periodic: Option<PeriodicX>,
     /// The meridian plane of an axisymmetric flow; `None` for a planar one.
     pub axisymmetry: Option<Axisymmetry>,

@@ -21,7 +21,8 @@ pub enum Stage {
     Ghosts,
     /// Rebuilding the neighbour lists.
     Neighbours,
-    /// Kernel values of every pair with the velocity gradient (S12) and continuity (S9).
+    /// Kernel values of every pair with the velocity gradient (S12) and continuity (S9), with the
+    /// density diffusion where a case has one.
     Kinematics,
     /// Stresses (with the wall dummies' values, S13), then momentum (S10) in one pass with the
     /// closing kick and the divergence guard's look at every particle.
@@ -100,6 +101,9 @@ impl Step<'_> {
             self.timed(Stage::Ghosts, |s| layout::slip_dummies(s.team, s.params, s.scratch));
         }
         self.timed(Stage::Kinematics, |s| kinematics::kinematics(s.team, s.params, s.mass, s.scratch));
+        if self.params.density_diffusion > 0.0 {
+            self.timed(Stage::Kinematics, |s| kinematics::density_diffusion(s.team, s.params, s.scratch));
+        }
         if let Some(dt) = material_dt {
             self.timed(Stage::Integrate, |s| s.state.advance_material(s.team, dt, s.params, &s.scratch.sums));
         }
