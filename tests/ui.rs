@@ -61,7 +61,14 @@ fn each_slider_reaches_the_solver() {
     let (app, commands) = explorer();
     let mut h = harness(app);
     h.run();
-    for (label, value) in [("ε", 0.5), ("We", 2.0), ("β", 0.3), ("Re", 10.0), ("wall slip ℓ/L", 0.05)] {
+    for (label, value) in [
+        ("ε", 0.5),
+        ("We", 2.0),
+        ("β", 0.3),
+        ("Re", 10.0),
+        ("wall slip ℓ/L", 0.05),
+        ("density diffusion δ", 0.1),
+    ] {
         h.get_by_role_and_label(Role::Slider, label).set_value_accesskit(value);
         h.run();
         let sent: Vec<Command> = commands.try_iter().collect();
@@ -73,6 +80,7 @@ fn each_slider_reaches_the_solver() {
             "We" => m.model.we.unwrap(),
             "β" => m.model.beta.unwrap(),
             "Re" => m.model.re,
+            "density diffusion δ" => m.density_diffusion,
             // ℓ in units of the drop's diameter D = 0.02 m.
             _ => m.slip_length / 0.02,
         };

@@ -15,15 +15,17 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::time::{Duration, Instant};
 
-/// The rheology, artificial stress and wall slip a user can change while a run goes on: the
-/// `[model]` table (the model and every key the explorer's sliders set), the artificial stress
-/// and `walls.slip_length`.
+/// The rheology, artificial stress, wall slip and density diffusion a user can change while a run
+/// goes on: the `[model]` table (the model and every key the explorer's sliders set), the
+/// artificial stress, `walls.slip_length` and `fluid.density_diffusion`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelChange {
     pub model: ModelFile,
     pub artificial_stress: ArtificialStressSpec,
     /// The walls' Navier slip length ℓ [m].
     pub slip_length: Real,
+    /// Molteni & Colagrossi's density diffusion δ.
+    pub density_diffusion: Real,
 }
 
 impl ModelChange {
@@ -32,6 +34,7 @@ impl ModelChange {
             model: case.model().clone(),
             artificial_stress: case.artificial_stress().clone(),
             slip_length: case.walls().slip_length,
+            density_diffusion: case.physics().density_diffusion,
         }
     }
 
@@ -50,6 +53,7 @@ impl ModelChange {
                 format!("artificial_stress.coefficient={}", a.coefficient),
                 format!("artificial_stress.pair_weight={}", a.pair_weight),
                 format!("walls.slip_length={}", self.slip_length),
+                format!("fluid.density_diffusion={}", self.density_diffusion),
             ])
             .collect();
         case.with_overrides(&sets)

@@ -141,7 +141,9 @@ fn label_of(case: &Case) -> String {
     let own: String = m.parameters().iter().map(|(symbol, v)| format!(" {symbol}={v}")).collect();
     let slip = case.walls().slip_length;
     let slip = if slip > 0.0 { format!(" ℓ={slip:.3e}") } else { String::new() };
-    format!("{}{own} Re={} r₀={}{slip}", m.constitutive, m.re, case.discretisation().spacing)
+    let delta = case.physics().density_diffusion;
+    let delta = if delta > 0.0 { format!(" δ={delta}") } else { String::new() };
+    format!("{}{own} Re={} r₀={}{slip}{delta}", m.constitutive, m.re, case.discretisation().spacing)
 }
 
 impl Explorer {

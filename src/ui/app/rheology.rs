@@ -1,13 +1,13 @@
 //! The rheology controls: the model, its parameters, the artificial stress, the wall slip, the
-//! derived values.
+//! density diffusion, the derived values.
 
 use super::Explorer;
 use crate::case::{ArtificialStressForm, Constitutive, PairWeight};
 use crate::ui::worker::Command;
 
 impl Explorer {
-    /// The model, its parameters, the artificial stress and the wall slip; a change applies to the
-    /// running simulation.
+    /// The model, its parameters, the artificial stress, the wall slip and the density diffusion; a
+    /// change applies to the running simulation.
     pub(super) fn rheology_ui(&mut self, ui: &mut egui::Ui) {
         ui.heading("Rheology");
         let mut m = self.controls.model.clone();
@@ -91,6 +91,11 @@ impl Explorer {
         {
             m.slip_length = slip * length;
         }
+        ui.add(egui::Slider::new(&mut m.density_diffusion, 0.0..=0.2).text("density diffusion δ"))
+            .on_hover_text(
+                "Molteni–Colagrossi: Dρ/Dt gains δhc∇²ρ, which damps the particle-scale pressure noise \
+                 (0: off; 0.1 is usual)",
+            );
         if m != self.controls.model {
             self.controls.model = m.clone();
             self.send(Command::SetModel(m));
