@@ -6,7 +6,6 @@ use super::Real;
 use super::axisymmetric::{Axisymmetry, DeviatorForm};
 use super::equations;
 use super::kernel::Smoothing;
-use super::layout::Origin;
 use super::neighbours::{NeighbourList, delta};
 use super::params::Params;
 use super::scratch::{PairKernel, PairSums, Scratch, leaves};
@@ -48,11 +47,12 @@ pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scrat
 
 /// Molteni & Colagrossi's density diffusion (δ > 0, not in the seed): every fluid particle's
 /// Dρ_i/Dt += δh_ij c Σ_j 2(ρ_j − ρ_i)(x_ji · ∇_i W_ij)/|x_ji|² V_j over its fluid and image
-/// neighbours, with the kernel values of the kinematics pass. The wall dummies, held at ρ₀, are left
-/// out (with them a fluid at rest under gravity would be pulled towards ρ₀ at the plate).
+/// neighbours, with the kernel values of the kinematics pass. The wall dummies, held at ρ₀, and their
+/// axis ghosts are left out (with them a fluid at rest under gravity would be pulled towards ρ₀ at
+/// the plate).
 pub(super) fn density_diffusion(team: &Team, params: &Params, s: &mut Scratch) {
     let layout = s.images.layout(params, s.n_fluid);
-    let dummy: Vec<bool> = (0..s.x.len()).map(|n| matches!(layout.origin(n), Origin::Wall(..))).collect();
+    let dummies = s.n_fluid..s.n_fluid + s.n_wall;
     let (neighbours, kern, x, rho, volume, inv_h) =
         (&s.neighbours, &s.kern, &s.x, &s.rho, &s.volume, &s.inv_h);
     let (delta_c, h, periodic) = (params.density_diffusion * params.eos.c, params.kernel.h, params.periodic);
@@ -60,7 +60,7 @@ pub(super) fn density_diffusion(team: &Team, params: &Params, s: &mut Scratch) {
         for (i, sums) in (i0..).zip(sums) {
             let pairs = neighbours.of(i).iter().zip(&kern[neighbours.start[i]..]);
             let diffusion: Real = pairs
-                .filter(|(j, _)| !dummy[**j as usize])
+                .filter(|(j, _)| !dummies.contains(&layout.source(**j as usize).0))
                 .map(|(&j, pair)| {
                     let j = j as usize;
                     // h_ij, the harmonic mean of the pair's own h with a local smoothing length.
