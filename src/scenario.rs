@@ -67,6 +67,7 @@ fn numerics(case: &Case) -> Params {
         spacing: r0,
         kernel: Quintic::new(case.smoothing_length()),
         smoothing: case.discretisation().smoothing,
+        hoop_continuity: case.discretisation().hoop_continuity,
         eos: Eos { c: phys.sound_speed, rho0: case.fluid().density, p_b: phys.background_pressure },
         rheology: case.rheology(),
         body_force: DVec2::from(phys.body_force),

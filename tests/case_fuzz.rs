@@ -27,6 +27,7 @@ fn keys() -> impl Strategy<Value = String> {
         "discretisation.spacing",
         "discretisation.h_over_spacing",
         "discretisation.smoothing",
+        "discretisation.hoop_continuity",
         "artificial_stress.form",
         "artificial_stress.coefficient",
         "artificial_stress.pair_weight",

@@ -28,6 +28,8 @@ fn invalid_values_exit_2_and_name_the_key() {
         ("artificial_stress.pair_weight=all", "pair_weight"),
         ("discretisation.smoothing=local", "discretisation.smoothing"), // a planar channel
         ("discretisation.smoothing=adaptive", "smoothing"),
+        ("discretisation.hoop_continuity=kernel", "discretisation.hoop_continuity"), // a planar channel
+        ("discretisation.hoop_continuity=own", "hoop_continuity"),
         ("model.colour=3", "colour"),
         ("model.beta=\"high\"", "beta"),
         ("channel.length=0.05", "channel.length"),

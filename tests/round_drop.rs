@@ -65,15 +65,23 @@ fn a_round_drop_falls_freely_with_exact_mass() {
 
 #[test]
 fn the_impact_is_thread_independent() {
-    // Through contact (t = 0.03 s) one and two threads give bitwise-identical states.
-    let c = case(&["discretisation.spacing=5e-4", "time.end=0.03"]);
-    let run = |threads| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-        pool.install(|| simulate(&c, |_| {}).expect("stable"))
-    };
-    let (one, two) = (run(1), run(2));
-    assert_eq!(one.state, two.state, "1 and 2 threads differ");
-    assert!(drop_probes(&one).get("diameter").expect("probe") > 0.021, "the drop has spread");
+    // Through contact (t = 0.03 s) one and two threads give bitwise-identical states, as shipped
+    // and with the local h, the excess pair weight and the kernel-averaged hoop part.
+    let kernel = [
+        "discretisation.smoothing=local",
+        "artificial_stress.pair_weight=excess",
+        "discretisation.hoop_continuity=kernel",
+    ];
+    for extra in [&[][..], &kernel[..]] {
+        let c = case(&[&["discretisation.spacing=5e-4", "time.end=0.03"][..], extra].concat());
+        let run = |threads| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+            pool.install(|| simulate(&c, |_| {}).expect("stable"))
+        };
+        let (one, two) = (run(1), run(2));
+        assert_eq!(one.state, two.state, "{extra:?}: 1 and 2 threads differ");
+        assert!(drop_probes(&one).get("diameter").expect("probe") > 0.021, "{extra:?}: the drop has spread");
+    }
 }
 
 #[test]
@@ -227,4 +235,95 @@ fn the_density_diffusion_damps_particle_scale_density_noise() {
     assert!(ringing > 0.5, "without it {ringing}");
     let (_, two) = run("fluid.density_diffusion=0.1", 2);
     assert!(one == two, "1 and 2 threads differ");
+}
+
+#[test]
+fn the_kernel_averaged_hoop_continuity_is_exact_for_a_uniform_hoop_rate_and_smooths_noise() {
+    // A small round drop without gravity, far above the plate (no wall image in reach), moving at
+    // v_r = a r̃ (r̃ = max(r, r₀/2), where the hoop terms take 1/r): v_r/r̃ = a everywhere, so the
+    // kernel average of continuity's hoop part (`discretisation.hoop_continuity=kernel`) is the
+    // ring's own, and one step gives the same density changes within 2aΔt of them (the step's
+    // drift leaves v_r/r̃ = a on the rings inside r₀/2 and a/(1 + aΔt) outside; 7e-7 measured).
+    // With a ±20 % particle-scale pattern on v_r, the part of the density change that the pattern
+    // adds on the rings within 1.5 r₀ of the axis, where the hoop part weighs most, is smaller by
+    // more than 15 % with the kernel average (27 % measured; the plane divergence carries the rest).
+    let a = 0.5;
+    let run = |hoop: &str, noise: Real| {
+        let sets = [
+            "discretisation.spacing=5e-4",
+            "drop.diameter=0.01",
+            "drop.gravity=0",
+            "fluid.artificial_viscosity=0",
+            hoop,
+        ];
+        let mut solver = ptt_sph::scenario::build(&case(&sets));
+        let (rho0, near_axis): (Vec<Real>, Vec<bool>) =
+            solver.state.rho.iter().zip(&solver.state.x).map(|(&rho, x)| (rho, x.x < 7.5e-4)).unzip();
+        let s = &mut solver.state;
+        for (i, (v, x)) in s.v.iter_mut().zip(&s.x).enumerate() {
+            let sign = if (i * 2_654_435_761) % 7 < 3 { 1.0 } else { -1.0 };
+            *v = glam::DVec2::new(a * x.x.max(2.5e-4) * (1.0 + noise * sign), 0.0);
+        }
+        solver.advance().expect("stable");
+        let change: Vec<Real> = solver.state.rho.iter().zip(&rho0).map(|(r, r0)| r / r0 - 1.0).collect();
+        (change, near_axis, solver.params.dt)
+    };
+    let (ring, near_axis, dt) = run("discretisation.hoop_continuity=ring", 0.0);
+    let (kernel, ..) = run("discretisation.hoop_continuity=kernel", 0.0);
+    let scale = ring.iter().fold(0.0, |m: Real, d| m.max(d.abs()));
+    assert!(scale > 0.0, "the expansion changed no density");
+    let worst = ring.iter().zip(&kernel).fold(0.0, |m: Real, (r, k)| m.max((r - k).abs() / scale));
+    assert!(worst <= 2.0 * a * dt, "ring and kernel differ by {worst:e} of the change (aΔt = {:e})", a * dt);
+    // The root mean square near the axis of what the pattern adds to the density change.
+    let added = |noisy: &[Real], clean: &[Real]| {
+        let near: Vec<Real> = noisy
+            .iter()
+            .zip(clean)
+            .zip(&near_axis)
+            .filter(|(_, near)| **near)
+            .map(|((n, c), _)| n - c)
+            .collect();
+        (near.iter().map(|e| e * e).sum::<Real>() / near.len() as Real).sqrt()
+    };
+    let by_ring = added(&run("discretisation.hoop_continuity=ring", 0.2).0, &ring);
+    let by_kernel = added(&run("discretisation.hoop_continuity=kernel", 0.2).0, &kernel);
+    assert!(
+        by_ring > 0.0 && by_kernel < 0.85 * by_ring,
+        "near the axis: kernel {by_kernel:e}, ring's own {by_ring:e}"
+    );
+}
+
+#[test]
+fn with_the_kernel_hoop_part_and_the_local_h_the_coarse_drop_keeps_its_particles_apart() {
+    // r₀ = 4e-4 m, Oldroyd-B at Wi = 1, each ring's own smoothing length, the excess pair weight and
+    // continuity's hoop part as a kernel average: from t = 0.03 s (3.5 ms after contact) to 5 D/V
+    // (0.1 s), at every probe time, every fluid particle's nearest neighbour lies beyond 0.25 of its
+    // own spacing √(μ/ρ) (0.2712 at the closest, measured; during the impact's first 3.5 ms a pair
+    // comes to 0.179) and no particle leaves the body (shed = 0 throughout). With the ring's own
+    // hoop part the first column beside the axis collapses along z (0.0003 of the own spacing).
+    let closest = |hoop: &str| {
+        let sets = [
+            "discretisation.spacing=4e-4",
+            "discretisation.smoothing=local",
+            "artificial_stress.pair_weight=excess",
+            hoop,
+        ];
+        let (mut closest, mut shed): (Real, Real) = (Real::INFINITY, 0.0);
+        simulate(&case(&sets), |s| {
+            // Every 28th step (Δt = 7.14e-6 s): about every probe time (2e-4 s).
+            if s.step % 28 == 0 {
+                let row = drop_probes(s);
+                if s.time > 0.03 {
+                    closest = closest.min(row.get("min_pair_local").expect("probe"));
+                }
+                shed = shed.max(row.get("shed").expect("probe"));
+            }
+        })
+        .expect("stable");
+        (closest, shed)
+    };
+    let (kernel, shed) = closest("discretisation.hoop_continuity=kernel");
+    assert!(kernel >= 0.25 && shed == 0.0, "closest pair {kernel} of the own spacing, {shed} shed");
+    let (ring, _) = closest("discretisation.hoop_continuity=ring");
+    assert!(ring < 0.25, "with the ring's own hoop part the closest pair is {ring}");
 }

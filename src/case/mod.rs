@@ -15,7 +15,7 @@ use crate::flow::Flow;
 use crate::models::Rheology;
 pub use crate::models::{Constitutive, ModelFile};
 pub use crate::sph::WallStress;
-use crate::sph::{Real, Smoothing};
+use crate::sph::{HoopContinuity, Real, Smoothing};
 use file::{CaseFile, apply_override};
 use glam::DVec2;
 pub use physics::{Physics, TimeStepLimits};
@@ -349,6 +349,10 @@ impl Case {
         if self.discretisation.smoothing == Smoothing::Local && !self.flow.axisymmetric() {
             let reason = "`local` follows each ring's plane area: it needs an axisymmetric flow (a round drop or a pipe)";
             return Err(invalid("discretisation.smoothing", Smoothing::Local, reason));
+        }
+        if self.discretisation.hoop_continuity == HoopContinuity::Kernel && !self.flow.axisymmetric() {
+            let reason = "a planar flow has no hoop part: `kernel` needs an axisymmetric flow (a round drop or a pipe)";
+            return Err(invalid("discretisation.hoop_continuity", HoopContinuity::Kernel, reason));
         }
         let particles = self.fluid_particles();
         if !particles.is_finite() || particles > MAX_PARTICLES {

@@ -3,7 +3,7 @@
 
 use crate::check::{CaseError, invalid, non_negative, positive};
 pub use crate::sph::artificial_stress::PairWeight;
-use crate::sph::{Quintic, Real, Smoothing, WallStress};
+use crate::sph::{HoopContinuity, Quintic, Real, Smoothing, WallStress};
 use serde::{Deserialize, Serialize};
 
 /// `[fluid]`.
@@ -45,6 +45,13 @@ pub struct Discretisation {
     /// One smoothing length for every pair, or each ring's own (axisymmetric runs).
     #[serde(default)]
     pub smoothing: Smoothing,
+    /// Continuity's hoop part from the ring's own v_r/r or its kernel average (axisymmetric runs).
+    #[serde(default, skip_serializing_if = "is_ring")]
+    pub hoop_continuity: HoopContinuity,
+}
+
+fn is_ring(h: &HoopContinuity) -> bool {
+    *h == HoopContinuity::Ring
 }
 
 fn default_h_ratio() -> Real {

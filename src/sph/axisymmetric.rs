@@ -54,6 +54,30 @@ use super::Real;
 use glam::{DMat2, DVec2};
 use std::f64::consts::TAU;
 
+/// Where continuity's hoop part −ρ_i k_θθ takes k_θθ from (`discretisation.hoop_continuity` of a
+/// case file: `ring`, the default, or `kernel`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum HoopContinuity {
+    /// The ring's own k_θθ,i = v_r,i/r̃_i: its density follows its own radius (ρrA stays fixed).
+    #[default]
+    Ring,
+    /// The Shepard average ⟨k_θθ⟩_i = Σ_j V_j W_ij k_θθ,j / Σ_j V_j W_ij over the ring itself and its
+    /// fluid and image neighbours (the wall dummies left out), a kernel average like the plane
+    /// divergence beside it: a ring's particle-scale noise in v_r does not enter its density at 1/r.
+    Kernel,
+}
+
+/// The case file's word for the hoop part.
+impl std::fmt::Display for HoopContinuity {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            HoopContinuity::Ring => "ring",
+            HoopContinuity::Kernel => "kernel",
+        })
+    }
+}
+
 /// The meridian plane of an axisymmetric run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Axisymmetry {
@@ -109,6 +133,14 @@ impl Axisymmetry {
     #[inline]
     pub fn hoop_strain_rate(&self, x: DVec2, v: DVec2) -> Real {
         v.dot(self.radial) / self.regularised_radius(x)
+    }
+
+    /// k_θθ = v_r/(±r̃) with the sign of r: an axis ghost (r and v_r reflected) carries its source's
+    /// value, so the field is even across the axis.
+    #[inline]
+    pub fn signed_hoop_strain_rate(&self, x: DVec2, v: DVec2) -> Real {
+        let r = self.radius(x);
+        v.dot(self.radial) / r.abs().max(self.min_radius).copysign(r)
     }
 
     /// k_θθ of a particle at x moving at v in a round run (`axis`), 0 in a planar one.
@@ -214,6 +246,13 @@ mod tests {
         // At and beyond the axis the radius is held at r₀/2: finite, with the sign of v_r.
         assert_eq!(ax.hoop_strain_rate(DVec2::new(1e-12, 0.0), DVec2::new(1.0, 0.0)), 2.0);
         assert!(ax.plane_mass(1.0, DVec2::new(-0.1, 0.0)).is_finite());
+        // The signed rate: an axis ghost (r and v_r reflected) carries its source's v_r/r̃.
+        for x in [DVec2::new(2.0, 1.0), DVec2::new(0.2, 1.0)] {
+            let v = DVec2::new(3.0, 5.0);
+            let (own, ghost) =
+                (ax.signed_hoop_strain_rate(x, v), ax.signed_hoop_strain_rate(ax.reflect(x), ax.reflect(v)));
+            assert_eq!((own, ghost), (ax.hoop_strain_rate(x, v), own));
+        }
         // A ring's plane mass is ρA where the ring sits.
         let x = DVec2::new(3.0, 1.0);
         let m = ax.ring_mass(x, 1000.0, 0.01);

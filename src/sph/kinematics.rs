@@ -1,9 +1,10 @@
 //! The kinematics pass: one loop over the pairs of every fluid and wall particle gives the kernel
 //! values (kept for the force pass), the velocity gradient S12, the continuity equation S9 and the
-//! artificial viscosity's pair sum; then, where a case asks for it, the density diffusion.
+//! artificial viscosity's pair sum; then, where a case asks for them, continuity's hoop part as a
+//! kernel average and the density diffusion.
 
 use super::Real;
-use super::axisymmetric::{Axisymmetry, DeviatorForm};
+use super::axisymmetric::{Axisymmetry, DeviatorForm, HoopContinuity};
 use super::equations;
 use super::kernel::Smoothing;
 use super::neighbours::{NeighbourList, delta};
@@ -20,7 +21,8 @@ const LANES: usize = 8;
 /// (kept for the later passes), the velocity gradient, the fluid's Dρ/Dt and the artificial
 /// viscosity's pair sum:
 /// S12: k_i = Σ_j (m_j/ρ_j)(v_j − v_i) ⊗ ∇_i W_ij;  S9: Dρ_i/Dt = Σ_j m_j v_ij · ∇_i W_ij.
-/// Axisymmetric runs take the plane masses μ_j for m_j and add the hoop part −ρ_i v_r/r to S9.
+/// Axisymmetric runs take the plane masses μ_j for m_j and add the hoop part −ρ_i v_r/r to S9 (the
+/// ring's own; its kernel average is [`kernel_hoop_continuity`]).
 pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scratch) {
     let (neighbours, x, v, rho, volume, mu, inv_h) =
         (&s.neighbours, &s.x, &s.v, &s.rho, &s.volume, &s.mu, &s.inv_h);
@@ -35,14 +37,45 @@ pub(super) fn kinematics(team: &Team, params: &Params, mass: Real, s: &mut Scrat
     let local = params.smoothing == Smoothing::Local;
     // One instance of the pass per combination, chosen once, not per particle.
     let (kern, sums) = (&mut s.kern, &mut s.sums);
+    let ring_hoop = params.axisymmetry.filter(|_| params.hoop_continuity == HoopContinuity::Ring);
     match (viscous, params.axisymmetry) {
         (true, None) => pass::<true, false, false>(team, &pairs, None, kern, sums),
         (false, None) => pass::<false, false, false>(team, &pairs, None, kern, sums),
-        (true, Some(axis)) if local => pass::<true, true, true>(team, &pairs, Some(axis), kern, sums),
-        (false, Some(axis)) if local => pass::<false, true, true>(team, &pairs, Some(axis), kern, sums),
-        (true, Some(axis)) => pass::<true, true, false>(team, &pairs, Some(axis), kern, sums),
-        (false, Some(axis)) => pass::<false, true, false>(team, &pairs, Some(axis), kern, sums),
+        (true, Some(_)) if local => pass::<true, true, true>(team, &pairs, ring_hoop, kern, sums),
+        (false, Some(_)) if local => pass::<false, true, true>(team, &pairs, ring_hoop, kern, sums),
+        (true, Some(_)) => pass::<true, true, false>(team, &pairs, ring_hoop, kern, sums),
+        (false, Some(_)) => pass::<false, true, false>(team, &pairs, ring_hoop, kern, sums),
     }
+}
+
+/// Continuity's hoop part as a kernel average (`HoopContinuity::Kernel`, not in the seed): every
+/// fluid ring's Dρ_i/Dt −= ρ_i ⟨k_θθ⟩_i, ⟨k_θθ⟩_i = Σ_j V_j W_ij k_θθ,j / Σ_j V_j W_ij over the ring
+/// itself and its fluid and image neighbours, with the kernel values of the kinematics pass. The wall
+/// dummies and their axis ghosts are left out (a dummy's v_r is the wall's, not the fluid's).
+pub(super) fn kernel_hoop_continuity(team: &Team, params: &Params, axis: Axisymmetry, s: &mut Scratch) {
+    let layout = s.images.layout(params, s.n_fluid);
+    let dummies = s.n_fluid..s.n_fluid + s.n_wall;
+    let (neighbours, kern, x, v, rho, volume, inv_h) =
+        (&s.neighbours, &s.kern, &s.x, &s.v, &s.rho, &s.volume, &s.inv_h);
+    let kernel = params.kernel;
+    team.for_each(leaves(&mut s.sums[..s.n_fluid]), |(i0, sums)| {
+        for (i, sums) in (i0..).zip(sums) {
+            let w_own =
+                if inv_h.is_empty() { kernel.w(0.0) } else { kernel.w_grad_factor_at(0.0, inv_h[i]).0 };
+            let own = (volume[i] * w_own, axis.signed_hoop_strain_rate(x[i], v[i]));
+            let (weighted, weight) = neighbours
+                .of(i)
+                .iter()
+                .zip(&kern[neighbours.start[i]..])
+                .filter(|(j, _)| !dummies.contains(&layout.source(**j as usize).0))
+                .map(|(&j, pair)| {
+                    (volume[j as usize] * pair.w, axis.signed_hoop_strain_rate(x[j as usize], v[j as usize]))
+                })
+                .chain(std::iter::once(own))
+                .fold((0.0, 0.0), |(s, w), (w_j, k_j)| (s + w_j * k_j, w + w_j));
+            sums.drho -= rho[i] * weighted / weight;
+        }
+    });
 }
 
 /// Molteni & Colagrossi's density diffusion (δ > 0, not in the seed): every fluid particle's

@@ -36,7 +36,7 @@ pub mod walls;
 pub use crate::Real;
 
 pub use artificial_stress::ArtificialStress;
-pub use axisymmetric::{Axisymmetry, DeviatorForm};
+pub use axisymmetric::{Axisymmetry, DeviatorForm, HoopContinuity};
 pub use eos::Eos;
 pub use guard::{Divergence, Guard, Quantity};
 pub use kernel::{Quintic, Smoothing};

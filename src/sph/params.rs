@@ -2,7 +2,7 @@
 
 use super::Real;
 use super::artificial_stress::{ArtificialStress, PairWeight};
-use super::axisymmetric::Axisymmetry;
+use super::axisymmetric::{Axisymmetry, HoopContinuity};
 use super::eos::Eos;
 use super::guard::Guard;
 use super::kernel::{Quintic, Smoothing};
@@ -19,6 +19,8 @@ pub struct Params {
     pub kernel: Quintic,
     /// Whether the pairs take h or their own h_ij (axisymmetric runs only).
     pub smoothing: Smoothing,
+    /// Where continuity's hoop part takes k_θθ from (axisymmetric runs only).
+    pub hoop_continuity: HoopContinuity,
     pub eos: Eos,
     pub rheology: Rheology,
     /// Body force per unit mass F [m/s²].

@@ -3,6 +3,7 @@
 //! nothing of clocks.
 
 use super::Real;
+use super::axisymmetric::HoopContinuity;
 use super::forces;
 use super::guard::Flag;
 use super::kinematics;
@@ -101,6 +102,13 @@ impl Step<'_> {
             self.timed(Stage::Ghosts, |s| layout::slip_dummies(s.team, s.params, s.scratch));
         }
         self.timed(Stage::Kinematics, |s| kinematics::kinematics(s.team, s.params, s.mass, s.scratch));
+        if let Some(axis) =
+            self.params.axisymmetry.filter(|_| self.params.hoop_continuity == HoopContinuity::Kernel)
+        {
+            self.timed(Stage::Kinematics, |s| {
+                kinematics::kernel_hoop_continuity(s.team, s.params, axis, s.scratch)
+            });
+        }
         if self.params.density_diffusion > 0.0 {
             self.timed(Stage::Kinematics, |s| kinematics::density_diffusion(s.team, s.params, s.scratch));
         }
