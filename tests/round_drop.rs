@@ -13,6 +13,18 @@ fn case(sets: &[&str]) -> Case {
     Case::load(Path::new("cases/drop_axisymmetric.toml"), &sets).expect("valid case")
 }
 
+/// A small round drop (1 cm, 158 rings at 5e-4 m) without gravity or artificial viscosity, high
+/// above the plate, with one more `--set`.
+fn small_drop(set: &str) -> Case {
+    case(&[
+        "discretisation.spacing=5e-4",
+        "drop.diameter=0.01",
+        "drop.gravity=0",
+        "fluid.artificial_viscosity=0",
+        set,
+    ])
+}
+
 #[test]
 fn a_round_ptt_drop_at_rest_stays_at_rest() {
     // Without gravity and at rest, a PTT drop stays at rest: the largest speed stays below
@@ -198,15 +210,7 @@ fn the_density_diffusion_damps_particle_scale_density_noise() {
     // 0.1 (0.136 measured), while without it the noise only turns into sound (above 50 %; 0.616).
     // Total ring mass is exact either way, and the run with the term is the same on 1 and 2 threads.
     let run = |delta: &str, threads: usize| {
-        let sets = [
-            "discretisation.spacing=5e-4",
-            "drop.diameter=0.01",
-            "drop.gravity=0",
-            "fluid.artificial_viscosity=0",
-            delta,
-        ];
-        let c = case(&sets);
-        let mut solver = ptt_sph::scenario::build(&c);
+        let mut solver = ptt_sph::scenario::build(&small_drop(delta));
         let s = &mut solver.state;
         s.v.iter_mut().for_each(|v| *v = glam::DVec2::ZERO);
         let rho0 = s.rho[0];
@@ -249,14 +253,7 @@ fn the_kernel_averaged_hoop_continuity_is_exact_for_a_uniform_hoop_rate_and_smoo
     // more than 15 % with the kernel average (27 % measured; the plane divergence carries the rest).
     let a = 0.5;
     let run = |hoop: &str, noise: Real| {
-        let sets = [
-            "discretisation.spacing=5e-4",
-            "drop.diameter=0.01",
-            "drop.gravity=0",
-            "fluid.artificial_viscosity=0",
-            hoop,
-        ];
-        let mut solver = ptt_sph::scenario::build(&case(&sets));
+        let mut solver = ptt_sph::scenario::build(&small_drop(hoop));
         let (rho0, near_axis): (Vec<Real>, Vec<bool>) =
             solver.state.rho.iter().zip(&solver.state.x).map(|(&rho, x)| (rho, x.x < 7.5e-4)).unzip();
         let s = &mut solver.state;

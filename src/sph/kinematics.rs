@@ -57,20 +57,24 @@ pub(super) fn kernel_hoop_continuity(team: &Team, params: &Params, axis: Axisymm
     let dummies = s.n_fluid..s.n_fluid + s.n_wall;
     let (neighbours, kern, x, v, rho, volume, inv_h) =
         (&s.neighbours, &s.kern, &s.x, &s.v, &s.rho, &s.volume, &s.inv_h);
+    // Each particle's weight V_j (0 for a dummy or its ghost) and k_θθ,j, once, not once per pair.
+    let weighed: Vec<(Real, Real)> = (0..x.len())
+        .map(|j| {
+            let volume = if dummies.contains(&layout.source(j).0) { 0.0 } else { volume[j] };
+            (volume, axis.signed_hoop_strain_rate(x[j], v[j]))
+        })
+        .collect();
     let kernel = params.kernel;
     team.for_each(leaves(&mut s.sums[..s.n_fluid]), |(i0, sums)| {
         for (i, sums) in (i0..).zip(sums) {
             let w_own =
                 if inv_h.is_empty() { kernel.w(0.0) } else { kernel.w_grad_factor_at(0.0, inv_h[i]).0 };
-            let own = (volume[i] * w_own, axis.signed_hoop_strain_rate(x[i], v[i]));
+            let own = (weighed[i].0 * w_own, weighed[i].1);
             let (weighted, weight) = neighbours
                 .of(i)
                 .iter()
                 .zip(&kern[neighbours.start[i]..])
-                .filter(|(j, _)| !dummies.contains(&layout.source(**j as usize).0))
-                .map(|(&j, pair)| {
-                    (volume[j as usize] * pair.w, axis.signed_hoop_strain_rate(x[j as usize], v[j as usize]))
-                })
+                .map(|(&j, pair)| (weighed[j as usize].0 * pair.w, weighed[j as usize].1))
                 .chain(std::iter::once(own))
                 .fold((0.0, 0.0), |(s, w), (w_j, k_j)| (s + w_j * k_j, w + w_j));
             sums.drho -= rho[i] * weighted / weight;
